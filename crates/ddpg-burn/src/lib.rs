@@ -1,0 +1,1 @@
+//! ddpg-burn (work in progress)

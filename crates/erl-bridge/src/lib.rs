@@ -1,0 +1,1 @@
+//! erl-bridge (work in progress)

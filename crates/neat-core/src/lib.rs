@@ -1,0 +1,1 @@
+//! neat-core (work in progress)

@@ -1,0 +1,1 @@
+//! scr-env (work in progress)

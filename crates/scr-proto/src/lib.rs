@@ -1,0 +1,1 @@
+//! scr-proto (work in progress)

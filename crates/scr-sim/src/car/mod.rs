@@ -1,0 +1,1 @@
+//! Car dynamics (work in progress).

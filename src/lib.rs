@@ -1,0 +1,1 @@
+//! erl-racing: experiment harness (work in progress)
