@@ -1,1 +1,439 @@
-//! Track geometry (work in progress).
+//! Track geometry with TORCS semantics.
+//!
+//! - [`import`]: TORCS track XML (loader versions 3 and 4) → [`TrackData`].
+//! - [`data`]: our compact JSON track format; built-in tracks ship in it.
+//! - [`build`]: segments → pieces (sub-segments), sides, barriers, elevation.
+//! - [`locate`]: world point → distance from start, `trackPos`, `angle`.
+//! - [`ray`]: the SCR range finders.
+//! - [`grid`]: starting grid and lap-line crossing.
+//! - [`builtin`]: e-track-2, e-track-5, alpine-1 and forza, compiled in.
+//!
+//! World frame: the construction frame of TORCS before its final shift —
+//! the right edge of the first piece starts at (0, 0), heading +x.
+
+pub mod build;
+pub mod builtin;
+pub mod data;
+pub mod error;
+pub mod grid;
+pub mod import;
+pub mod locate;
+pub mod materials;
+pub mod params;
+pub mod piece;
+pub mod ray;
+pub mod units;
+
+use std::path::Path;
+
+pub use data::{Material, TrackData};
+pub use error::TrackError;
+pub use grid::{GridSpec, LapCrossing, Pose};
+pub use locate::TrackPosition;
+pub use piece::{LapZone, Piece, PieceKind, Side};
+
+use crate::surface::{Ground, Surface};
+use locate::PieceIndex;
+
+/// SCR range-finder range (scr_server versions 2010–2013), metres.
+pub const SENSOR_RANGE: f64 = 200.0;
+
+/// A built track: pieces, surfaces, and a spatial index for lookups.
+#[derive(Debug, Clone)]
+pub struct Track {
+    data: TrackData,
+    pieces: Vec<Piece>,
+    surface_names: Vec<String>,
+    materials: Vec<Material>,
+    length: f64,
+    index: PieceIndex,
+    /// Pieces of one segment with one shape merged (for fast ray casting).
+    runs: Vec<Piece>,
+    /// Run of each piece.
+    run_of: Vec<usize>,
+}
+
+/// What lies under a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Zone {
+    /// The asphalt (main track).
+    Asphalt,
+    /// The border strip (curb) on a side.
+    Border(Side),
+    /// The side (run-off) area.
+    Side(Side),
+    /// Beyond the barrier line of a side (TORCS keeps the outermost surface).
+    Beyond(Side),
+}
+
+/// Which line [`Track::outline`] traces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outline {
+    /// The centre line.
+    Centre,
+    /// An asphalt edge.
+    Edge(Side),
+    /// A barrier line (outer edge of border + side).
+    Barrier(Side),
+}
+
+/// The nearer barrier to a point, for wall collisions (TORCS `SimCarCollideXYScene`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BarrierContact {
+    /// Which barrier.
+    pub side: Side,
+    /// Signed distance to the barrier line, measured across the track:
+    /// positive on the track side, negative = penetration depth.
+    pub distance: f64,
+    /// Unit normal of the barrier, pointing into the track.
+    pub normal: [f64; 2],
+    /// Barrier surface: friction, rebound and damage factors.
+    pub material: Material,
+}
+
+impl Track {
+    /// Build a track from our data format.
+    pub fn from_data(data: TrackData) -> Result<Track, TrackError> {
+        let built = build::build(&data)?;
+        let index = PieceIndex::new(&built.pieces);
+        let (runs, run_of) = ray::merge_runs(&built.pieces);
+        Ok(Track {
+            data,
+            pieces: built.pieces,
+            surface_names: built.surface_names,
+            materials: built.materials,
+            length: built.length,
+            index,
+            runs,
+            run_of,
+        })
+    }
+
+    /// Build a track from our JSON format; `file` names it in errors.
+    pub fn from_json_str(json: &str, file: &str) -> Result<Track, TrackError> {
+        Track::from_data(TrackData::from_json(json, file)?)
+    }
+
+    /// Import a TORCS track XML file; the track name is the file stem.
+    pub fn from_torcs_xml(path: impl AsRef<Path>) -> Result<Track, TrackError> {
+        Track::from_data(import_file(path.as_ref())?)
+    }
+
+    /// Import TORCS track XML text under the given track name.
+    pub fn from_torcs_xml_str(xml: &str, name: &str) -> Result<Track, TrackError> {
+        Track::from_data(import::import_torcs(xml, name, name)?)
+    }
+
+    /// A built-in track by name (see [`Track::builtin_names`]).
+    pub fn builtin(name: &str) -> Result<Track, TrackError> {
+        let json = builtin::json(name).ok_or_else(|| TrackError::UnknownBuiltin {
+            name: name.to_string(),
+            known: builtin::NAMES.join(", "),
+        })?;
+        Track::from_json_str(json, &format!("builtin:{name}"))
+    }
+
+    /// Names of the built-in tracks.
+    pub fn builtin_names() -> &'static [&'static str] {
+        builtin::NAMES
+    }
+
+    /// The source data (segment list, surfaces, attribution).
+    pub fn data(&self) -> &TrackData {
+        &self.data
+    }
+
+    /// Internal name, e.g. `e-track-2`.
+    pub fn name(&self) -> &str {
+        &self.data.name
+    }
+
+    /// Lap length (sum of piece lengths, as TORCS reports it), metres.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// Asphalt width, metres.
+    pub fn width(&self) -> f64 {
+        self.data.main.width
+    }
+
+    /// All pieces, in driving order.
+    pub fn pieces(&self) -> &[Piece] {
+        &self.pieces
+    }
+
+    /// Name of file segment `i` (as in [`TrackPosition::segment`]).
+    pub fn segment_name(&self, i: usize) -> &str {
+        &self.data.segments[i].name
+    }
+
+    /// Surface material by index (as stored in pieces).
+    pub fn material(&self, i: usize) -> Material {
+        self.materials[i]
+    }
+
+    /// Surface name by index.
+    pub fn surface_name(&self, i: usize) -> &str {
+        &self.surface_names[i]
+    }
+
+    /// Locate a point with no prior knowledge (grid index, then TORCS walk).
+    pub fn locate(&self, x: f64, y: f64, yaw: f64) -> TrackPosition {
+        let hint = self.index.guess(&self.pieces, x, y);
+        self.locate_from(hint, x, y, yaw)
+    }
+
+    /// Locate a point starting from a nearby piece, e.g. the last
+    /// [`TrackPosition::piece`] of the same car: O(1) per call while moving.
+    pub fn locate_from(&self, hint: usize, x: f64, y: f64, yaw: f64) -> TrackPosition {
+        let local = locate::walk(&self.pieces, hint, x, y);
+        locate::position(&self.pieces, self.length, local, [x, y, yaw])
+    }
+
+    /// World pose at `dist` metres from the start line and `lateral` metres
+    /// left of the centre line, heading along the track.
+    pub fn pose_at(&self, dist: f64, lateral: f64) -> Pose {
+        let d = dist.rem_euclid(self.length);
+        let i = self
+            .pieces
+            .partition_point(|p| p.lg_from_start <= d)
+            .saturating_sub(1);
+        self.pose_in_piece(
+            i,
+            d - self.pieces[i].lg_from_start,
+            lateral + self.width() / 2.0,
+        )
+    }
+
+    fn pose_in_piece(&self, i: usize, metres: f64, to_right: f64) -> Pose {
+        let p = &self.pieces[i];
+        let ts = match p.kind {
+            PieceKind::Straight => metres,
+            _ => metres / p.radius,
+        };
+        let [x, y] = p.global(ts, to_right);
+        Pose {
+            x,
+            y,
+            yaw: p.tangent(ts).rem_euclid(std::f64::consts::TAU),
+        }
+    }
+
+    /// The start/finish line: its right and left asphalt-edge end points
+    /// (distance 0 is the start of the first segment in the file).
+    pub fn start_line(&self) -> [[f64; 2]; 2] {
+        let p = &self.pieces[0];
+        [p.global(0.0, 0.0), p.global(0.0, p.width)]
+    }
+
+    /// A line along the track at a lateral position, one point per piece
+    /// start plus the lap end: `Edge(Right)` etc. For plots and checks.
+    pub fn outline(&self, line: Outline) -> Vec<[f64; 2]> {
+        let at = |p: &Piece, f: f64| {
+            let ts = f * p.extent();
+            let tr = match line {
+                Outline::Centre => p.width / 2.0,
+                Outline::Edge(Side::Right) => 0.0,
+                Outline::Edge(Side::Left) => p.width,
+                Outline::Barrier(Side::Right) => -p.sides[0].barrier_offset(f),
+                Outline::Barrier(Side::Left) => p.width + p.sides[1].barrier_offset(f),
+            };
+            p.global(ts, tr)
+        };
+        let mut pts: Vec<[f64; 2]> = self.pieces.iter().map(|p| at(p, 0.0)).collect();
+        if let Some(last) = self.pieces.last() {
+            pts.push(at(last, 1.0));
+        }
+        pts
+    }
+
+    /// The grid layout of this track with TORCS's stock race-file values.
+    pub fn grid_spec(&self) -> GridSpec {
+        GridSpec::RACE_DEFAULT.with_track(&self.data.grid)
+    }
+
+    /// Starting pose of grid position `i` (0 = pole) with [`Track::grid_spec`].
+    /// On e-track-2 the pole is 25 m before the line at trackPos +1/3.
+    pub fn grid_pose(&self, i: usize) -> Pose {
+        self.grid_pose_with(&self.grid_spec(), i)
+    }
+
+    /// Starting pose of grid position `i` for an explicit grid layout.
+    pub fn grid_pose_with(&self, spec: &GridSpec, i: usize) -> Pose {
+        let rows = spec.rows.max(1) as usize;
+        let w = self.width();
+        let pole = spec
+            .pole_side
+            .unwrap_or_else(|| grid::first_turn_side(self.pieces.iter().map(|p| p.kind)));
+        let (a, b) = match pole {
+            Side::Left => (w, -w),
+            Side::Right => (0.0, w),
+        };
+        let start = self.length
+            - (spec.distance_to_start
+                + (i / rows) as f64 * spec.distance_between_columns
+                + (i % rows) as f64 * spec.offset_within_column);
+        let start = start.rem_euclid(self.length);
+        let to_right = a + b * ((i % rows) + 1) as f64 / (rows + 1) as f64;
+        let k = self
+            .pieces
+            .partition_point(|p| p.lg_from_start <= start)
+            .saturating_sub(1);
+        self.pose_in_piece(k, start - self.pieces[k].lg_from_start, to_right)
+    }
+
+    /// Lap zone of a piece (for [`Track::lap_crossing`]).
+    pub fn lap_zone(&self, piece: usize) -> LapZone {
+        self.pieces[piece].zone
+    }
+
+    /// Whether moving the CG from piece `prev` to piece `now` crosses the start line.
+    pub fn lap_crossing(&self, prev: usize, now: usize) -> LapCrossing {
+        grid::crossing(self.pieces[prev].zone, self.pieces[now].zone)
+    }
+
+    /// SCR range finder from a located pose: distance to the asphalt edge
+    /// along `angle_deg` (negative = left of the car's heading, as scr_server),
+    /// capped at 200 m; −1 when the car is off the asphalt (|trackPos| > 1).
+    pub fn range_finder_at(&self, pos: &TrackPosition, angle_deg: f64) -> f64 {
+        self.range_finder_max(pos, angle_deg, SENSOR_RANGE)
+    }
+
+    /// [`Track::range_finder_at`] with another range (100 m for `-ver 2009`).
+    pub fn range_finder_max(&self, pos: &TrackPosition, angle_deg: f64, max: f64) -> f64 {
+        if !pos.on_track {
+            return -1.0;
+        }
+        let heading = pos.yaw - angle_deg.to_radians();
+        ray::cast(
+            &self.runs,
+            self.run_of[pos.piece],
+            [pos.x, pos.y],
+            heading,
+            max,
+        )
+    }
+
+    /// SCR range finder for a world pose (locates it first).
+    pub fn range_finder(&self, x: f64, y: f64, yaw: f64, angle_deg: f64) -> f64 {
+        self.range_finder_at(&self.locate(x, y, yaw), angle_deg)
+    }
+
+    /// All track sensors at once: `out[k]` is the reading at `angles_deg[k]`.
+    pub fn range_finders(&self, pos: &TrackPosition, angles_deg: &[f64], out: &mut [f64]) {
+        for (o, &a) in out.iter_mut().zip(angles_deg) {
+            *o = self.range_finder_at(pos, a);
+        }
+    }
+
+    /// SCR focus sensor: five rays at `focus_deg − 2 … + 2`; all −1 when the
+    /// request is outside [−90, 90] or the car is off track. (The once-per-second
+    /// gating belongs to the server.)
+    pub fn focus(&self, pos: &TrackPosition, focus_deg: f64) -> [f64; 5] {
+        if !(-90.0..=90.0).contains(&focus_deg) {
+            return [-1.0; 5];
+        }
+        std::array::from_fn(|k| self.range_finder_at(pos, focus_deg + k as f64 - 2.0))
+    }
+
+    /// What lies under a located point, and its surface index.
+    pub fn zone_at(&self, pos: &TrackPosition) -> (Zone, usize) {
+        let p = &self.pieces[pos.piece];
+        let f = pos.to_start / p.length.max(f64::MIN_POSITIVE);
+        let (side, beyond) = if pos.to_right < 0.0 {
+            (Side::Right, -pos.to_right)
+        } else if pos.to_left < 0.0 {
+            (Side::Left, -pos.to_left)
+        } else {
+            return (Zone::Asphalt, p.surface);
+        };
+        let g = &p.sides[side as usize];
+        let side_w = g.barrier_offset(f.clamp(0.0, 1.0)) - g.border_width;
+        if beyond <= g.border_width && g.border_width > 0.0 {
+            (Zone::Border(side), g.border_surface)
+        } else if beyond <= g.border_width + side_w && side_w > 0.0 {
+            (Zone::Side(side), g.side_surface)
+        } else if side_w > 0.0 {
+            (Zone::Beyond(side), g.side_surface)
+        } else if g.border_width > 0.0 {
+            (Zone::Beyond(side), g.border_surface)
+        } else {
+            (Zone::Beyond(side), p.surface)
+        }
+    }
+
+    /// Road height at a located point (elevation, banking; curbs ignored).
+    pub fn height_at(&self, pos: &TrackPosition) -> f64 {
+        let p = &self.pieces[pos.piece];
+        let ts = match p.kind {
+            PieceKind::Straight => pos.to_start,
+            _ => pos.to_start / p.radius,
+        };
+        p.height(ts, pos.to_right)
+    }
+
+    /// Ground under `(x, y)` starting the search at `hint`; returns the piece for the next call.
+    pub fn surface_from(&self, hint: usize, x: f64, y: f64) -> (Surface, usize) {
+        let pos = self.locate_from(hint, x, y, 0.0);
+        let (_, s) = self.zone_at(&pos);
+        let m = self.materials[s];
+        (
+            Surface {
+                friction: m.friction,
+                rolling_resistance: m.rolling_resistance,
+                height: self.height_at(&pos),
+            },
+            pos.piece,
+        )
+    }
+
+    /// The nearer barrier to a located point (TORCS TRACK-mode localisation).
+    pub fn nearest_barrier(&self, pos: &TrackPosition) -> BarrierContact {
+        let p = &self.pieces[pos.piece];
+        let f = (pos.to_start / p.length.max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        let right = pos.to_right + p.sides[0].barrier_offset(f);
+        let left = pos.to_left + p.sides[1].barrier_offset(f);
+        let (side, distance) = if right <= left {
+            (Side::Right, right)
+        } else {
+            (Side::Left, left)
+        };
+        let g = &p.sides[side as usize];
+        BarrierContact {
+            side,
+            distance,
+            normal: g.barrier_normal,
+            material: self.materials[g.barrier_surface],
+        }
+    }
+
+    /// [`Track::nearest_barrier`] for a world point, searching from `hint`.
+    pub fn nearest_barrier_from(&self, hint: usize, x: f64, y: f64) -> BarrierContact {
+        self.nearest_barrier(&self.locate_from(hint, x, y, 0.0))
+    }
+}
+
+impl Ground for Track {
+    fn surface_at(&self, x: f64, y: f64) -> Surface {
+        let hint = self.index.guess(&self.pieces, x, y);
+        self.surface_from(hint, x, y).0
+    }
+}
+
+/// Read and import a TORCS XML file (UTF-8, or Latin-1 as some older files are).
+pub fn import_file(path: &Path) -> Result<TrackData, TrackError> {
+    let bytes = std::fs::read(path).map_err(|source| TrackError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => e.into_bytes().iter().map(|&b| b as char).collect(),
+    };
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    import::import_torcs(&text, &name, &path.display().to_string())
+}
