@@ -1,0 +1,148 @@
+//! [`SimLink`]: the embedded simulator (scr-sim) in process, behind the same
+//! [`Link`] as real TORCS.
+//!
+//! By default every frame and action goes through the SCR text format on its way
+//! (6 significant digits, `f32` controls), so a policy sees exactly what it would see
+//! from `erl-racing serve` over UDP, bit for bit.
+
+use std::sync::Arc;
+
+use scr_proto::{Action, SensorFrame, Strictness};
+use scr_sim::track::Track;
+use scr_sim::world::{SimConfig, Simulation, Start};
+
+use crate::EnvError;
+use crate::env::{EnvConfig, RacingEnv};
+use crate::link::{Link, Tick};
+use crate::vector::VecEnv;
+
+/// Where each episode on the embedded simulator starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Starts {
+    /// A random point along the lap and across the middle of the track, drawn from
+    /// the seed given to `reset` (thesis §4.1: "stochastic starting positions").
+    #[default]
+    Random,
+    /// The start in the simulator's [`SimConfig`] (its grid by default), every time;
+    /// `reset`'s seed is ignored, as on a real server.
+    Configured,
+}
+
+/// scr-sim in process.
+#[derive(Debug)]
+pub struct SimLink {
+    world: Simulation,
+    starts: Starts,
+    wire_exact: bool,
+    race_over: bool,
+    buf: Vec<u8>,
+}
+
+impl SimLink {
+    /// A link to a new simulation of `track` with `config` (TORCS's rules:
+    /// countdown, lap-time limit, damage limit), starting episodes as `starts` says.
+    pub fn new(track: impl Into<Arc<Track>>, config: SimConfig, starts: Starts) -> Self {
+        Self {
+            world: Simulation::new(track, config),
+            starts,
+            wire_exact: true,
+            race_over: false,
+            buf: Vec::with_capacity(1024),
+        }
+    }
+
+    /// A link to one of scr-sim's built-in tracks (`e-track-2`, `e-track-5`,
+    /// `alpine-1`, `forza`) with TORCS's default rules and random starts.
+    pub fn builtin(name: &str) -> Result<Self, EnvError> {
+        let track = Track::builtin(name).map_err(|e| EnvError::Simulator(e.to_string()))?;
+        Ok(Self::new(track, SimConfig::default(), Starts::Random))
+    }
+
+    /// Whether frames and actions pass through the SCR text format (default: yes).
+    /// Off, the policy sees the simulator's full `f64` precision, which no UDP
+    /// client gets.
+    pub fn with_wire_exact(mut self, wire_exact: bool) -> Self {
+        self.wire_exact = wire_exact;
+        self
+    }
+
+    /// The simulation (track, car, race state).
+    pub fn simulation(&self) -> &Simulation {
+        &self.world
+    }
+
+    fn read_sensors(&mut self, frame: &mut SensorFrame) -> Result<(), EnvError> {
+        self.world.sensors_into(frame);
+        if self.wire_exact {
+            self.buf.clear();
+            frame.encode_into(&mut self.buf);
+            *frame = SensorFrame::parse(&self.buf, Strictness::Strict).map_err(|e| {
+                EnvError::Simulator(format!("sensor frame does not round-trip: {e}"))
+            })?;
+        }
+        Ok(())
+    }
+}
+
+impl Link for SimLink {
+    fn set_angles(&mut self, angles: [f64; 19]) {
+        self.world.set_angles(angles);
+    }
+
+    fn reset(&mut self, seed: u64, frame: &mut SensorFrame) -> Result<(), EnvError> {
+        match self.starts {
+            Starts::Random => self.world.reset(Start::Random { seed }),
+            Starts::Configured => self.world.restart(),
+        }
+        self.race_over = false;
+        self.read_sensors(frame)
+    }
+
+    fn step(&mut self, action: &Action, frame: &mut SensorFrame) -> Result<Tick, EnvError> {
+        if self.race_over {
+            return Ok(Tick::RaceOver);
+        }
+        let action = if self.wire_exact {
+            self.buf.clear();
+            action.encode_into(&mut self.buf);
+            Action::parse(&self.buf)
+        } else {
+            *action
+        };
+        let outcome = self.world.step(&action);
+        if outcome.race_over {
+            self.race_over = true;
+            return Ok(Tick::RaceOver);
+        }
+        self.read_sensors(frame)?;
+        Ok(Tick::Sensors)
+    }
+}
+
+impl RacingEnv<SimLink> {
+    /// The thesis's training setup in process: built-in e-track-2 (the thesis's
+    /// training track), random starts, TORCS's rules.
+    pub fn embedded_default(config: EnvConfig) -> Result<Self, EnvError> {
+        Self::new(SimLink::builtin("e-track-2")?, config)
+    }
+}
+
+impl VecEnv<SimLink> {
+    /// `count` embedded simulators of `track`, one per thread when stepped.
+    pub fn embedded(
+        track: impl Into<Arc<Track>>,
+        sim: &SimConfig,
+        starts: Starts,
+        count: usize,
+        config: &EnvConfig,
+    ) -> Result<Self, EnvError> {
+        let track = track.into();
+        let envs = (0..count)
+            .map(|_| {
+                let link = SimLink::new(Arc::clone(&track), sim.clone(), starts);
+                RacingEnv::new(link, config.clone())
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::new(envs)
+    }
+}
