@@ -1,0 +1,192 @@
+//! Node and connection genes: their attributes, mutation, crossover and distance.
+
+use serde::{Deserialize, Serialize};
+
+use crate::activations::Activation;
+use crate::aggregations::Aggregation;
+use crate::config::GenomeConfig;
+use crate::rng::NeatRng;
+
+/// A node key: input pins are `-1..=-num_inputs`, outputs `0..num_outputs`, hidden nodes
+/// get fresh keys from a population-wide counter (as neat-python).
+pub type NodeKey = i64;
+
+/// A connection key `(source, target)`. As in neat-python 0.92 it is also the gene's
+/// innovation identity: crossover and distance match connection genes by this key.
+pub type ConnectionKey = (NodeKey, NodeKey);
+
+/// A hidden or output node.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NodeGene {
+    pub key: NodeKey,
+    pub bias: f64,
+    pub response: f64,
+    pub activation: Activation,
+    pub aggregation: Aggregation,
+}
+
+impl NodeGene {
+    /// A node with attributes drawn from their init distributions, in neat-python's
+    /// order: bias, response, activation, aggregation.
+    pub fn new_random(key: NodeKey, config: &GenomeConfig, rng: &mut NeatRng) -> Self {
+        let bias = config.bias.init_value(rng);
+        let response = config.response.init_value(rng);
+        let activation = config.activation.init_value(rng);
+        let aggregation = config.aggregation.init_value(rng);
+        Self {
+            key,
+            bias,
+            response,
+            activation,
+            aggregation,
+        }
+    }
+
+    /// Mutates every attribute, in the same order as [`NodeGene::new_random`].
+    pub fn mutate(&mut self, config: &GenomeConfig, rng: &mut NeatRng) {
+        self.bias = config.bias.mutate_value(self.bias, rng);
+        self.response = config.response.mutate_value(self.response, rng);
+        self.activation = config.activation.mutate_value(self.activation, rng);
+        self.aggregation = config.aggregation.mutate_value(self.aggregation, rng);
+    }
+
+    /// Attribute-wise crossover: each attribute from `self` if `rand() > 0.5`, else `other`.
+    pub fn crossover(&self, other: &NodeGene, rng: &mut NeatRng) -> NodeGene {
+        NodeGene {
+            key: self.key,
+            bias: pick(rng, self.bias, other.bias),
+            response: pick(rng, self.response, other.response),
+            activation: pick(rng, self.activation, other.activation),
+            aggregation: pick(rng, self.aggregation, other.aggregation),
+        }
+    }
+
+    /// `c_w · (|Δbias| + |Δresponse| + [activation differs] + [aggregation differs])`.
+    pub fn distance(&self, other: &NodeGene, config: &GenomeConfig) -> f64 {
+        let mut d = (self.bias - other.bias).abs() + (self.response - other.response).abs();
+        if self.activation != other.activation {
+            d += 1.0;
+        }
+        if self.aggregation != other.aggregation {
+            d += 1.0;
+        }
+        d * config.compatibility_weight_coefficient
+    }
+}
+
+/// A connection between two nodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConnectionGene {
+    pub key: ConnectionKey,
+    pub weight: f64,
+    pub enabled: bool,
+}
+
+impl ConnectionGene {
+    /// A connection with weight and enabled flag drawn from their init distributions.
+    pub fn new_random(key: ConnectionKey, config: &GenomeConfig, rng: &mut NeatRng) -> Self {
+        let weight = config.weight.init_value(rng);
+        let enabled = config.enabled.init_value(rng);
+        Self {
+            key,
+            weight,
+            enabled,
+        }
+    }
+
+    /// Mutates weight then enabled.
+    pub fn mutate(&mut self, config: &GenomeConfig, rng: &mut NeatRng) {
+        self.weight = config.weight.mutate_value(self.weight, rng);
+        self.enabled = config.enabled.mutate_value(self.enabled, rng);
+    }
+
+    /// Attribute-wise crossover (0.92: `enabled` is inherited 50/50 like the weight).
+    pub fn crossover(&self, other: &ConnectionGene, rng: &mut NeatRng) -> ConnectionGene {
+        ConnectionGene {
+            key: self.key,
+            weight: pick(rng, self.weight, other.weight),
+            enabled: pick(rng, self.enabled, other.enabled),
+        }
+    }
+
+    /// `c_w · (|Δweight| + [enabled differs])`.
+    pub fn distance(&self, other: &ConnectionGene, config: &GenomeConfig) -> f64 {
+        let mut d = (self.weight - other.weight).abs();
+        if self.enabled != other.enabled {
+            d += 1.0;
+        }
+        d * config.compatibility_weight_coefficient
+    }
+}
+
+#[inline]
+fn pick<T>(rng: &mut NeatRng, mine: T, theirs: T) -> T {
+    if rng.uniform() > 0.5 { mine } else { theirs }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+
+    fn node(key: NodeKey, bias: f64, act: Activation) -> NodeGene {
+        NodeGene {
+            key,
+            bias,
+            response: 1.0,
+            activation: act,
+            aggregation: Aggregation::Sum,
+        }
+    }
+
+    #[test]
+    fn node_distance_hand_computed() {
+        let c = Config::xor().genome; // c_w = 0.5
+        let a = node(0, 1.0, Activation::Sigmoid);
+        let b = node(0, -0.5, Activation::Tanh);
+        assert_eq!(a.distance(&b, &c), 0.5 * (1.5 + 1.0));
+        assert_eq!(a.distance(&a, &c), 0.0);
+    }
+
+    #[test]
+    fn connection_distance_hand_computed() {
+        let c = Config::xor().genome;
+        let a = ConnectionGene {
+            key: (-1, 0),
+            weight: 2.0,
+            enabled: true,
+        };
+        let b = ConnectionGene {
+            key: (-1, 0),
+            weight: 0.5,
+            enabled: false,
+        };
+        assert_eq!(a.distance(&b, &c), 0.5 * (1.5 + 1.0));
+    }
+
+    #[test]
+    fn crossover_takes_each_attribute_from_one_parent() {
+        let mut rng = NeatRng::seed_from_u64(5);
+        let a = node(3, 1.0, Activation::Sigmoid);
+        let b = node(3, 2.0, Activation::Tanh);
+        let mut from_a = 0;
+        for _ in 0..400 {
+            let c = a.crossover(&b, &mut rng);
+            assert_eq!(c.key, 3);
+            assert!(c.bias == 1.0 || c.bias == 2.0);
+            assert!(c.activation == Activation::Sigmoid || c.activation == Activation::Tanh);
+            from_a += usize::from(c.bias == 1.0);
+        }
+        assert!((150..250).contains(&from_a), "{from_a}");
+    }
+
+    #[test]
+    fn new_node_draws_from_init_distributions() {
+        let mut rng = NeatRng::seed_from_u64(9);
+        let c = Config::thesis_erl().genome;
+        let n = NodeGene::new_random(7, &c, &mut rng);
+        assert_eq!(n.response, 1.0, "stdev 0 and min = max = 1");
+        assert_eq!(n.activation, Activation::Tanh);
+        assert!((-30.0..=30.0).contains(&n.bias));
+    }
+}

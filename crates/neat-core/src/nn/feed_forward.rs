@@ -1,0 +1,399 @@
+//! A feed-forward network compiled from a genome into flat arrays: node evaluations in
+//! layer order, each reading a contiguous run of `(source slot, weight)` links. f64
+//! throughout, like Python. `activate` does not allocate.
+
+use thiserror::Error;
+
+use crate::activations::Activation;
+use crate::aggregations::Aggregation;
+use crate::config::Config;
+use crate::genes::{ConnectionKey, NodeKey};
+use crate::genome::Genome;
+
+/// A network could not be built or fed.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum NetworkError {
+    /// `activate` got the wrong number of inputs or output slots.
+    #[error("expected {expected} {what}, got {got}")]
+    WrongLength {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    /// An output node has no gene.
+    #[error("output node {node} has no gene")]
+    MissingOutput { node: NodeKey },
+    /// A connection leads into a node key that has no node gene.
+    #[error("connection {key:?} references node {node}, which has no gene")]
+    UnknownNode { key: ConnectionKey, node: NodeKey },
+}
+
+/// One node's evaluation: `values[slot] = act(bias + response · agg(links))`.
+#[derive(Debug, Clone, PartialEq)]
+struct NodeEval {
+    slot: u32,
+    links_start: u32,
+    links_end: u32,
+    bias: f64,
+    response: f64,
+    activation: Activation,
+    aggregation: Aggregation,
+}
+
+/// A compiled feed-forward network.
+///
+/// Only nodes that feed an output are evaluated, in the layers of
+/// [`crate::graphs::feed_forward_layers`]; links of a node are in connection-key order. Nodes with no
+/// enabled input output `act(bias)` (neat-python 2.0's fix of issue #255).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeedForwardNetwork {
+    num_inputs: usize,
+    output_slots: Vec<u32>,
+    evals: Vec<NodeEval>,
+    link_sources: Vec<u32>,
+    link_weights: Vec<f64>,
+    values: Vec<f64>,
+    slot_keys: Vec<NodeKey>,
+}
+
+impl FeedForwardNetwork {
+    /// Builds the network of `genome` under `config` (neat-python's
+    /// `FeedForwardNetwork.create`), over enabled connections only. The evaluation
+    /// order is [`crate::graphs::feed_forward_layers`]' (layers in turn, ascending keys within a
+    /// layer), computed here on flat arrays because this runs once per genome and
+    /// generation.
+    pub fn create(genome: &Genome, config: &Config) -> Result<Self, NetworkError> {
+        let gc = &config.genome;
+        let n_in = gc.num_inputs;
+        let node_keys: Vec<NodeKey> = genome.nodes.keys().copied().collect();
+        let index_of = |k: NodeKey| node_keys.binary_search(&k).ok();
+        for o in 0..gc.num_outputs as NodeKey {
+            if index_of(o).is_none() {
+                return Err(NetworkError::MissingOutput { node: o });
+            }
+        }
+        let n = node_keys.len();
+
+        // Enabled edges in key order; a source is `-(input index) - 1` or a node index.
+        let mut edges: Vec<(i64, u32, f64)> = Vec::with_capacity(genome.connections.len());
+        for c in genome.connections.values().filter(|c| c.enabled) {
+            let (a, b) = c.key;
+            let dst = index_of(b).ok_or(NetworkError::UnknownNode {
+                key: c.key,
+                node: b,
+            })?;
+            let src = if gc.is_input(a) {
+                a
+            } else {
+                index_of(a).ok_or(NetworkError::UnknownNode {
+                    key: c.key,
+                    node: a,
+                })? as i64
+            };
+            edges.push((src, dst as u32, c.weight));
+        }
+        // Incoming edges per node (CSR), each node's in key order.
+        let mut in_start = vec![0u32; n + 1];
+        for &(_, dst, _) in &edges {
+            in_start[dst as usize + 1] += 1;
+        }
+        for i in 0..n {
+            in_start[i + 1] += in_start[i];
+        }
+        let mut fill = in_start.clone();
+        let mut in_edges: Vec<(i64, f64)> = vec![(0, 0.0); edges.len()];
+        for &(src, dst, w) in &edges {
+            in_edges[fill[dst as usize] as usize] = (src, w);
+            fill[dst as usize] += 1;
+        }
+        let incoming = |i: usize| &in_edges[in_start[i] as usize..in_start[i + 1] as usize];
+
+        // Required: the outputs and every node with a path to one.
+        let mut required = vec![false; n];
+        let mut stack: Vec<usize> = (0..gc.num_outputs as NodeKey)
+            .filter_map(index_of)
+            .collect();
+        for &o in &stack {
+            required[o] = true;
+        }
+        while let Some(i) = stack.pop() {
+            for &(src, _) in incoming(i) {
+                if src >= 0 && !required[src as usize] {
+                    required[src as usize] = true;
+                    stack.push(src as usize);
+                }
+            }
+        }
+
+        // Layers: bias neurons (no enabled input) first, then rounds of ready nodes.
+        let mut ready = vec![false; n];
+        let mut order: Vec<usize> = Vec::with_capacity(n);
+        for i in 0..n {
+            if required[i] && incoming(i).is_empty() {
+                ready[i] = true;
+                order.push(i);
+            }
+        }
+        let mut pending: Vec<usize> = (0..n).filter(|&i| required[i] && !ready[i]).collect();
+        let mut layer = Vec::new();
+        loop {
+            layer.clear();
+            layer.extend(pending.iter().copied().filter(|&i| {
+                incoming(i)
+                    .iter()
+                    .all(|&(src, _)| src < 0 || ready[src as usize])
+            }));
+            if layer.is_empty() {
+                break;
+            }
+            for &i in &layer {
+                ready[i] = true;
+            }
+            pending.retain(|&i| !ready[i]);
+            order.extend_from_slice(&layer);
+        }
+
+        // Slots: inputs (-1 → 0, -2 → 1, …), outputs, then evaluated hidden nodes.
+        let mut slot_keys: Vec<NodeKey> = gc.input_keys();
+        slot_keys.extend(gc.output_keys());
+        let mut slot_of_node = vec![u32::MAX; n];
+        for (i, &k) in node_keys.iter().enumerate() {
+            if gc.is_output(k) {
+                slot_of_node[i] = (n_in as NodeKey + k) as u32;
+            }
+        }
+        for &i in &order {
+            if slot_of_node[i] == u32::MAX {
+                slot_of_node[i] = slot_keys.len() as u32;
+                slot_keys.push(node_keys[i]);
+            }
+        }
+
+        let mut evals = Vec::with_capacity(order.len());
+        let mut link_sources = Vec::with_capacity(edges.len());
+        let mut link_weights = Vec::with_capacity(edges.len());
+        for &i in &order {
+            let node = &genome.nodes[&node_keys[i]];
+            let start = link_sources.len() as u32;
+            for &(src, w) in incoming(i) {
+                let slot = if src < 0 {
+                    (-src - 1) as u32
+                } else {
+                    slot_of_node[src as usize]
+                };
+                link_sources.push(slot);
+                link_weights.push(w);
+            }
+            evals.push(NodeEval {
+                slot: slot_of_node[i],
+                links_start: start,
+                links_end: link_sources.len() as u32,
+                bias: node.bias,
+                response: node.response,
+                activation: node.activation,
+                aggregation: node.aggregation,
+            });
+        }
+        let output_slots = (0..gc.num_outputs).map(|o| (n_in + o) as u32).collect();
+        Ok(Self {
+            num_inputs: n_in,
+            output_slots,
+            evals,
+            link_sources,
+            link_weights,
+            values: vec![0.0; slot_keys.len()],
+            slot_keys,
+        })
+    }
+
+    /// Feeds `inputs` (one per input pin, `-1` first) and writes the outputs (key order)
+    /// into `outputs`. Allocation-free.
+    pub fn activate(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<(), NetworkError> {
+        if inputs.len() != self.num_inputs {
+            return Err(NetworkError::WrongLength {
+                what: "inputs",
+                expected: self.num_inputs,
+                got: inputs.len(),
+            });
+        }
+        if outputs.len() != self.output_slots.len() {
+            return Err(NetworkError::WrongLength {
+                what: "outputs",
+                expected: self.output_slots.len(),
+                got: outputs.len(),
+            });
+        }
+        self.values[..self.num_inputs].copy_from_slice(inputs);
+        for e in &self.evals {
+            let range = e.links_start as usize..e.links_end as usize;
+            let sources = &self.link_sources[range.clone()];
+            let weights = &self.link_weights[range];
+            let values = &self.values;
+            let agg = match e.aggregation {
+                Aggregation::Sum => {
+                    let mut s = 0.0;
+                    for (&src, &w) in sources.iter().zip(weights) {
+                        s += values[src as usize] * w;
+                    }
+                    s
+                }
+                other => other.apply(
+                    sources
+                        .iter()
+                        .zip(weights)
+                        .map(|(&src, &w)| values[src as usize] * w),
+                ),
+            };
+            self.values[e.slot as usize] = e.activation.apply(e.bias + e.response * agg);
+        }
+        for (o, &slot) in outputs.iter_mut().zip(&self.output_slots) {
+            *o = self.values[slot as usize];
+        }
+        Ok(())
+    }
+
+    /// Convenience: activates and returns the outputs in a new `Vec`.
+    pub fn activate_to_vec(&mut self, inputs: &[f64]) -> Result<Vec<f64>, NetworkError> {
+        let mut out = vec![0.0; self.output_slots.len()];
+        self.activate(inputs, &mut out)?;
+        Ok(out)
+    }
+
+    /// Number of input pins.
+    pub fn num_inputs(&self) -> usize {
+        self.num_inputs
+    }
+
+    /// Number of outputs.
+    pub fn num_outputs(&self) -> usize {
+        self.output_slots.len()
+    }
+
+    /// The node keys evaluated, in evaluation order.
+    pub fn evaluation_order(&self) -> impl Iterator<Item = NodeKey> + '_ {
+        self.evals.iter().map(|e| self.slot_keys[e.slot as usize])
+    }
+
+    /// Number of links (enabled connections actually used).
+    pub fn num_links(&self) -> usize {
+        self.link_sources.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::genes::{ConnectionGene, NodeGene};
+
+    fn node(key: NodeKey, bias: f64, act: Activation) -> NodeGene {
+        NodeGene {
+            key,
+            bias,
+            response: 1.0,
+            activation: act,
+            aggregation: Aggregation::Sum,
+        }
+    }
+
+    fn genome(nodes: Vec<NodeGene>, conns: &[(NodeKey, NodeKey, f64, bool)]) -> Genome {
+        let mut g = Genome::empty(1);
+        for n in nodes {
+            g.nodes.insert(n.key, n);
+        }
+        for &(a, b, w, e) in conns {
+            g.connections.insert(
+                (a, b),
+                ConnectionGene {
+                    key: (a, b),
+                    weight: w,
+                    enabled: e,
+                },
+            );
+        }
+        g
+    }
+
+    #[test]
+    fn hand_computed_two_layer_network() {
+        let config = Config::xor(); // 2 inputs, 1 output
+        let g = genome(
+            vec![
+                node(0, 0.5, Activation::Identity),
+                node(1, -1.0, Activation::Relu),
+            ],
+            &[
+                (-1, 1, 2.0, true),
+                (-2, 1, 1.0, true),
+                (1, 0, 3.0, true),
+                (-1, 0, 1.0, true),
+                (-2, 0, 100.0, false),
+            ],
+        );
+        let mut net = FeedForwardNetwork::create(&g, &config).unwrap();
+        // h = relu(-1 + 2·1 + 1·0.5) = 1.5; out = 0.5 + 3·1.5 + 1·1 = 6
+        assert_eq!(net.activate_to_vec(&[1.0, 0.5]).unwrap(), vec![6.0]);
+        // h = relu(-1 + 0 + 0) = 0; out = 0.5
+        assert_eq!(net.activate_to_vec(&[0.0, 0.0]).unwrap(), vec![0.5]);
+        assert_eq!(net.evaluation_order().collect::<Vec<_>>(), vec![1, 0]);
+    }
+
+    #[test]
+    fn neat_python_sigmoid_response_and_unused_nodes() {
+        let config = Config::xor();
+        let mut out = node(0, 0.1, Activation::Sigmoid);
+        out.response = 2.0;
+        let g = genome(
+            vec![out, node(4, 0.0, Activation::Sigmoid)],
+            &[(-1, 0, 0.5, true), (-2, 4, 1.0, true)],
+        );
+        let mut net = FeedForwardNetwork::create(&g, &config).unwrap();
+        let z: f64 = 0.1 + 2.0 * 0.5 * 0.8;
+        let expected = 1.0 / (1.0 + (-5.0 * z).exp());
+        assert_eq!(net.activate_to_vec(&[0.8, 3.0]).unwrap(), vec![expected]);
+        assert_eq!(
+            net.evaluation_order().collect::<Vec<_>>(),
+            vec![0],
+            "node 4 feeds no output"
+        );
+    }
+
+    #[test]
+    fn nodes_without_enabled_inputs_act_as_bias_neurons() {
+        // neat-python #255: output 0 has only a disabled input; hidden 3 has no input.
+        let mut config = Config::thesis_neat();
+        config.genome.num_inputs = 1;
+        let g = genome(
+            vec![
+                node(0, 0.2, Activation::Tanh),
+                node(1, 0.0, Activation::Tanh),
+                node(3, 0.4, Activation::Tanh),
+            ],
+            &[(-1, 0, 1.0, false), (3, 1, 0.5, true)],
+        );
+        let mut net = FeedForwardNetwork::create(&g, &config).unwrap();
+        let out = net.activate_to_vec(&[9.0]).unwrap();
+        let h = (2.5f64 * 0.4).tanh();
+        assert_eq!(out, vec![(2.5f64 * 0.2).tanh(), (2.5 * 0.5 * h).tanh()]);
+    }
+
+    #[test]
+    fn wrong_lengths_are_errors() {
+        let config = Config::xor();
+        let g = genome(vec![node(0, 0.0, Activation::Identity)], &[]);
+        let mut net = FeedForwardNetwork::create(&g, &config).unwrap();
+        assert!(matches!(
+            net.activate_to_vec(&[1.0]),
+            Err(NetworkError::WrongLength { what: "inputs", .. })
+        ));
+        let mut out = [0.0; 2];
+        assert!(net.activate(&[1.0, 2.0], &mut out).is_err());
+        let bad = genome(
+            vec![node(0, 0.0, Activation::Identity)],
+            &[(7, 0, 1.0, true)],
+        );
+        assert!(matches!(
+            FeedForwardNetwork::create(&bad, &config),
+            Err(NetworkError::UnknownNode { node: 7, .. })
+        ));
+    }
+}

@@ -1,0 +1,225 @@
+//! Whole-run properties: same seed ⇒ same run bit for bit; parallel evaluation equals
+//! serial; checkpoint + restore resumes exactly; exact population size; termination
+//! and extinction rules.
+
+use neat_core::parallel::evaluate_serial;
+use neat_core::{Config, FeedForwardNetwork, Genome, Population, PopulationError};
+
+/// A deterministic fitness that depends on the network's behaviour.
+fn fitness(genome: &Genome, config: &Config) -> f64 {
+    let mut net = FeedForwardNetwork::create(genome, config).unwrap();
+    let n = config.genome.num_inputs;
+    let mut out = vec![0.0; config.genome.num_outputs];
+    let mut total = 0.0;
+    for case in 0..4 {
+        let x: Vec<f64> = (0..n).map(|i| ((i + case) as f64 * 0.7).sin()).collect();
+        net.activate(&x, &mut out).unwrap();
+        total += out
+            .iter()
+            .enumerate()
+            .map(|(j, y)| (y - (j as f64 - 0.5)).abs())
+            .sum::<f64>();
+    }
+    -total
+}
+
+fn bytes(p: &Population) -> Vec<u8> {
+    postcard::to_stdvec(&p.state()).unwrap()
+}
+
+fn run_serial(seed: u64, gens: usize) -> Population {
+    let mut p = Population::new(Config::thesis_neat(), seed);
+    p.run(|g, c| evaluate_serial(g, c, &fitness), gens).unwrap();
+    p
+}
+
+#[test]
+fn same_seed_same_run_bit_for_bit_and_other_seed_differs() {
+    let a = run_serial(7, 10);
+    let b = run_serial(7, 10);
+    assert_eq!(a.generation(), 10);
+    assert_eq!(bytes(&a), bytes(&b));
+    assert_ne!(bytes(&a), bytes(&run_serial(8, 10)));
+}
+
+#[test]
+fn parallel_evaluation_gives_the_serial_result() {
+    let serial = run_serial(3, 8);
+    let mut parallel = Population::new(Config::thesis_neat(), 3);
+    parallel.run_per_genome(fitness, 8).unwrap();
+    assert_eq!(bytes(&serial), bytes(&parallel));
+    #[cfg(feature = "parallel")]
+    {
+        let mut explicit = Population::new(Config::thesis_neat(), 3);
+        explicit
+            .run(
+                |g, c| neat_core::parallel::evaluate_parallel(g, c, &fitness),
+                8,
+            )
+            .unwrap();
+        assert_eq!(bytes(&serial), bytes(&explicit));
+    }
+}
+
+#[test]
+fn checkpoint_restore_resumes_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let straight = run_serial(11, 10);
+
+    let first_half = run_serial(11, 5);
+    let path = dir.path().join("ckpt");
+    first_half.save_checkpoint(&path).unwrap();
+    drop(first_half);
+    let mut resumed = Population::restore_checkpoint(&path).unwrap();
+    assert_eq!(resumed.generation(), 5);
+    resumed
+        .run(|g, c| evaluate_serial(g, c, &fitness), 5)
+        .unwrap();
+    assert_eq!(bytes(&straight), bytes(&resumed));
+    // No temporary file is left behind.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn periodic_checkpoints_are_labelled_with_the_next_generation() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut p = Population::new(Config::thesis_neat(), 2);
+    p.checkpoint_every(2, dir.path().join("neat-checkpoint-"));
+    p.run(|g, c| evaluate_serial(g, c, &fitness), 4).unwrap();
+    let restored = Population::restore_checkpoint(dir.path().join("neat-checkpoint-4")).unwrap();
+    assert_eq!(bytes(&restored), bytes(&p));
+    assert!(dir.path().join("neat-checkpoint-2").exists());
+}
+
+#[test]
+fn corrupt_checkpoints_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad");
+    std::fs::write(&path, b"hello world, not a checkpoint").unwrap();
+    assert!(Population::restore_checkpoint(&path).is_err());
+    let good = dir.path().join("good");
+    run_serial(1, 1).save_checkpoint(&good).unwrap();
+    let mut data = std::fs::read(&good).unwrap();
+    data.truncate(data.len() / 2);
+    std::fs::write(&good, data).unwrap();
+    assert!(Population::restore_checkpoint(&good).is_err());
+}
+
+#[test]
+fn population_size_stays_exact() {
+    for config in [Config::thesis_neat(), Config::thesis_erl()] {
+        let mut p = Population::new(config, 5);
+        for _ in 0..12 {
+            p.run(|g, c| evaluate_serial(g, c, &fitness), 1).unwrap();
+            assert_eq!(p.genomes().len(), 30);
+            let members: usize = p.species().species.values().map(|s| s.members.len()).sum();
+            assert_eq!(members, 30);
+        }
+    }
+}
+
+#[test]
+fn fitness_threshold_stops_before_reproducing() {
+    let mut config = Config::thesis_neat();
+    config.neat.fitness_threshold = -1e9;
+    let mut p = Population::new(config.clone(), 1);
+    let keys: Vec<_> = p.genomes().iter().map(|(k, _)| *k).collect();
+    p.run(|g, c| evaluate_serial(g, c, &fitness), 10).unwrap();
+    assert_eq!(p.solved_at(), Some(0));
+    assert_eq!(p.generation(), 0);
+    assert_eq!(
+        p.genomes().iter().map(|(k, _)| *k).collect::<Vec<_>>(),
+        keys
+    );
+
+    config.neat.no_fitness_termination = true;
+    let mut p = Population::new(config, 1);
+    p.run(|g, c| evaluate_serial(g, c, &fitness), 3).unwrap();
+    assert_eq!((p.solved_at(), p.generation()), (None, 3));
+}
+
+#[test]
+fn missing_or_nan_fitness_is_an_error() {
+    let mut p = Population::new(Config::thesis_neat(), 1);
+    let e = p.run(|_, _| {}, 1).unwrap_err();
+    assert!(
+        matches!(e, PopulationError::MissingFitness { generation: 0, .. }),
+        "{e}"
+    );
+    let e = p.run_per_genome(|_, _| f64::NAN, 1).unwrap_err();
+    assert!(matches!(e, PopulationError::NanFitness { .. }), "{e}");
+}
+
+#[test]
+fn extinction_resets_or_fails_as_configured() {
+    let mut config = Config::thesis_neat();
+    config.stagnation.species_elitism = 0;
+    config.stagnation.max_stagnation = 2;
+    let flat = |_: &Genome, _: &Config| 1.0;
+
+    config.neat.reset_on_extinction = false;
+    let mut p = Population::new(config.clone(), 4);
+    let e = p.run_per_genome(flat, 10).unwrap_err();
+    assert!(
+        matches!(e, PopulationError::CompleteExtinction { .. }),
+        "{e}"
+    );
+
+    config.neat.reset_on_extinction = true;
+    let mut p = Population::new(config, 4);
+    p.run_per_genome(flat, 10).unwrap();
+    assert_eq!(p.generation(), 10);
+    assert_eq!(p.genomes().len(), 30);
+    // The fresh population after an extinction gets new keys, never reused ones.
+    assert!(p.genomes().iter().all(|(k, _)| *k > 30));
+}
+
+#[test]
+fn inserted_genomes_join_the_population_and_survive_validation() {
+    let config = Config::thesis_erl();
+    let mut donor = Population::new(config.clone(), 9);
+    donor.run_per_genome(fitness, 5).unwrap();
+    let best = donor.best_genome().unwrap().clone();
+
+    let mut p = Population::new(config.clone(), 10);
+    let key = p.insert_genome(best.clone()).unwrap();
+    assert_eq!(p.genomes().len(), 31);
+    assert!(p.species().species_of(key).is_some());
+    let inserted = &p.genomes().last().unwrap().1;
+    assert_eq!(
+        (&inserted.nodes, &inserted.connections),
+        (&best.nodes, &best.connections)
+    );
+    p.run_per_genome(fitness, 3).unwrap();
+    assert_eq!(p.genomes().len(), 30);
+
+    let replaced = p.genomes()[0].0;
+    let new_key = p.replace_genome(replaced, best.clone()).unwrap();
+    assert!(p.genomes().iter().all(|(k, _)| *k != replaced));
+    assert!(p.genomes().iter().any(|(k, _)| *k == new_key));
+    let mut broken = best;
+    broken.nodes.remove(&0);
+    assert!(matches!(
+        p.insert_genome(broken),
+        Err(PopulationError::InvalidGenome(_))
+    ));
+}
+
+#[test]
+fn stats_reporter_records_each_generation() {
+    use std::sync::{Arc, Mutex};
+    let stats = Arc::new(Mutex::new(neat_core::StatisticsReporter::new()));
+    let mut p = Population::new(Config::thesis_neat(), 1);
+    p.add_reporter(Box::new(stats.clone()));
+    p.run_per_genome(fitness, 4).unwrap();
+    let s = stats.lock().unwrap();
+    assert_eq!(s.generations.len(), 4);
+    for g in &s.generations {
+        assert!(g.best_fitness >= g.mean_fitness);
+        assert_eq!(g.species_sizes.values().sum::<usize>(), 30);
+    }
+    assert_eq!(
+        s.best_genome().unwrap().fitness,
+        p.best_genome().unwrap().fitness
+    );
+}
