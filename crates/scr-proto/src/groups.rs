@@ -5,7 +5,7 @@
 //! caller's bytes.
 
 use crate::error::ParseError;
-use crate::number::scan_float;
+use crate::number::{scan_float, scan_plain_decimal};
 
 /// The text of a message: everything before the first NUL (real servers end
 /// every datagram with one), so `b"...\0"` and `b"..."` read the same.
@@ -27,13 +27,33 @@ pub(crate) fn is_blank(text: &[u8]) -> bool {
     text.iter().all(|&b| is_space(b))
 }
 
+/// Byte classes, looked up by table: one load per byte instead of a chain
+/// of comparisons in the scanner's inner loops.
+const SPACE: u8 = 1;
+const PAREN: u8 = 2;
+static CLASS: [u8; 256] = {
+    let mut class = [0u8; 256];
+    let spaces = [b' ', b'\t', b'\n', 0x0b, 0x0c, b'\r'];
+    let mut i = 0;
+    while i < spaces.len() {
+        class[spaces[i] as usize] = SPACE;
+        i += 1;
+    }
+    class[b'(' as usize] = PAREN;
+    class[b')' as usize] = PAREN;
+    class
+};
+
 /// Whitespace between groups and values (ASCII, vertical tab included).
+#[inline]
 pub(crate) fn is_space(b: u8) -> bool {
-    matches!(b, b' ' | b'\t' | b'\n' | 0x0b | 0x0c | b'\r')
+    CLASS[usize::from(b)] == SPACE
 }
 
+/// Whitespace or a parenthesis: what ends a name or a value.
+#[inline]
 fn is_delimiter(b: u8) -> bool {
-    is_space(b) || b == b'(' || b == b')'
+    CLASS[usize::from(b)] != 0
 }
 
 /// The start of a group: where `(` is and the name after it.
@@ -63,83 +83,116 @@ pub(crate) enum Real {
     Close,
 }
 
-/// A position in a message.
+/// A position in a message. It keeps the unread rest as a slice, so the
+/// scanning loops run on slice iterators without per-byte bounds checks.
 #[derive(Debug, Clone)]
 pub(crate) struct Cursor<'a> {
     text: &'a [u8],
-    pos: usize,
+    rest: &'a [u8],
 }
 
 impl<'a> Cursor<'a> {
     pub(crate) fn new(text: &'a [u8]) -> Self {
-        Self { text, pos: 0 }
+        Self { text, rest: text }
     }
 
+    /// The offset of the next unread byte.
+    #[inline]
+    fn pos(&self) -> usize {
+        self.text.len() - self.rest.len()
+    }
+
+    #[inline]
     fn skip_space(&mut self) {
-        while self.text.get(self.pos).is_some_and(|&b| is_space(b)) {
-            self.pos += 1;
+        // A slice pattern per byte: no index, so no bounds check.
+        while let [first, tail @ ..] = self.rest {
+            if !is_space(*first) {
+                break;
+            }
+            self.rest = tail;
         }
     }
 
+    #[inline]
     fn token(&mut self) -> &'a [u8] {
-        let start = self.pos;
-        while self.text.get(self.pos).is_some_and(|&b| !is_delimiter(b)) {
-            self.pos += 1;
-        }
-        &self.text[start..self.pos]
+        let len = self
+            .rest
+            .iter()
+            .position(|&b| is_delimiter(b))
+            .unwrap_or(self.rest.len());
+        let (token, rest) = self.rest.split_at(len);
+        self.rest = rest;
+        token
     }
 
     /// The next group's head, or `None` at the end of the message.
+    #[inline]
     pub(crate) fn next_group(&mut self) -> Result<Option<GroupHead<'a>>, ParseError> {
         self.skip_space();
-        let open = self.pos;
-        match self.text.get(open) {
-            None => Ok(None),
-            Some(b'(') => {
-                self.pos += 1;
+        let open = self.pos();
+        match self.rest {
+            [] => Ok(None),
+            [b'(', tail @ ..] => {
+                self.rest = tail;
                 let name = self.token();
                 if name.is_empty() {
                     return Err(ParseError::EmptyName { offset: open });
                 }
                 Ok(Some(GroupHead { open, name }))
             }
-            Some(&other) => Err(ParseError::ExpectedOpen {
+            [other, ..] => Err(ParseError::ExpectedOpen {
                 offset: open,
-                found: char::from(other),
+                found: char::from(*other),
             }),
         }
     }
 
     /// The next value or the closing `)` of the group opened at `open`.
+    #[inline]
     pub(crate) fn next_item(&mut self, open: usize) -> Result<Item<'a>, ParseError> {
         self.skip_space();
-        match self.text.get(self.pos) {
-            Some(b')') => {
-                self.pos += 1;
+        match self.rest {
+            [b')', tail @ ..] => {
+                self.rest = tail;
                 Ok(Item::Close)
             }
-            None | Some(b'(') => Err(ParseError::Unclosed { offset: open }),
-            Some(_) => {
-                let at = self.pos;
+            [] | [b'(', ..] => Err(ParseError::Unclosed { offset: open }),
+            [_, ..] => {
+                let at = self.pos();
                 Ok(Item::Value(at, self.token()))
             }
         }
     }
 
     /// The next real value, read in place in one pass, or the group's `)`.
+    #[inline]
     pub(crate) fn next_real(&mut self, open: usize) -> Result<Real, ParseError> {
+        // Fast path for what servers send: one space, then a plain decimal.
+        let after_space = match self.rest {
+            [b' ', tail @ ..] => tail,
+            rest => rest,
+        };
+        if let Some((value, rest)) = scan_plain_decimal(after_space, is_delimiter) {
+            self.rest = rest;
+            return Ok(Real::Value(value));
+        }
+        self.next_real_general(open)
+    }
+
+    /// [`Self::next_real`] for any spacing and the full number grammar.
+    fn next_real_general(&mut self, open: usize) -> Result<Real, ParseError> {
         self.skip_space();
-        let at = self.pos;
-        match self.text.get(at) {
-            Some(b')') => {
-                self.pos += 1;
+        match self.rest {
+            [b')', tail @ ..] => {
+                self.rest = tail;
                 Ok(Real::Close)
             }
-            None | Some(b'(') => Err(ParseError::Unclosed { offset: open }),
-            Some(_) => {
-                let (value, used) = scan_float(&self.text[at..]);
-                self.pos = at + used;
-                match (value, self.text.get(self.pos)) {
+            [] | [b'(', ..] => Err(ParseError::Unclosed { offset: open }),
+            [_, ..] => {
+                let at = self.pos();
+                let (value, used) = scan_float(self.rest);
+                self.rest = self.rest.get(used..).unwrap_or_default();
+                match (value, self.rest.first()) {
                     (Some(v), None) => Ok(Real::Value(v)),
                     (Some(v), Some(&b)) if is_delimiter(b) => Ok(Real::Value(v)),
                     _ => {
@@ -195,6 +248,6 @@ impl<'a> Cursor<'a> {
 impl Cursor<'_> {
     /// Moves to `pos` (used to step over an identification's id).
     pub(crate) fn skip_to(&mut self, pos: usize) {
-        self.pos = pos.min(self.text.len());
+        self.rest = self.text.get(pos..).unwrap_or_default();
     }
 }

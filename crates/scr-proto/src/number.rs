@@ -250,73 +250,44 @@ pub fn parse_float(token: &[u8]) -> Option<f64> {
 /// Reads the real number at the start of `text` (same grammar as
 /// [`parse_float`]): its value, if the grammar matched, and how many bytes
 /// it spans. One pass, no allocation; the sensor parser calls this directly
-/// on the message.
+/// on the message when [`scan_plain_decimal`] declines.
+#[inline]
 pub(crate) fn scan_float(text: &[u8]) -> (Option<f64>, usize) {
-    let (negative, sign_len) = match text.first() {
-        Some(b'-') => (true, 1),
-        Some(b'+') => (false, 1),
-        _ => (false, 0),
+    let (negative, body) = match text {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, text),
     };
-    let body = &text[sign_len..];
-    if let Some(b'n' | b'i') = body.first() {
-        for (word, magnitude) in [(b"nan", f64::NAN), (b"inf", f64::INFINITY)] {
-            if body.starts_with(word) {
-                return (
-                    Some(if negative { -magnitude } else { magnitude }),
-                    sign_len + 3,
-                );
-            }
-        }
-        return (None, sign_len);
-    }
     // Up to 19 digits fit a u64 exactly; more go to the slow path.
-    let mut mantissa: u64 = 0;
-    let mut i = 0;
-    while let Some(d) = digit(body, i) {
-        mantissa = mantissa.wrapping_mul(10).wrapping_add(d);
-        i += 1;
-    }
-    let int_digits = i;
+    let (mut mantissa, int_digits, mut rest) = accumulate_digits(body, 0);
     let mut fraction_digits = 0;
-    if body.get(i) == Some(&b'.') {
-        i += 1;
-        let start = i;
-        while let Some(d) = digit(body, i) {
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(d);
-            i += 1;
+    match rest {
+        [b'.', tail @ ..] => {
+            (mantissa, fraction_digits, rest) = accumulate_digits(tail, mantissa);
         }
-        fraction_digits = i - start;
+        [b'n' | b'i', ..] if int_digits == 0 => {
+            return scan_special(body, negative, text.len() - body.len());
+        }
+        _ => {}
     }
     let digits = int_digits + fraction_digits;
     if digits == 0 {
-        return (None, sign_len + i);
+        return (None, text.len() - rest.len());
     }
     let mut scale = -(fraction_digits as i64);
-    if let Some(b'e' | b'E') = body.get(i) {
-        i += 1;
-        let exp_negative = match body.get(i) {
-            Some(b'-') => {
-                i += 1;
-                true
+    if let [b'e' | b'E', tail @ ..] = rest {
+        let (exp, after) = match scan_exponent(tail) {
+            Some(found) => found,
+            None => {
+                // `1e` / `1e+`: report the bytes read up to the failure.
+                let signed = matches!(tail, [b'-' | b'+', ..]);
+                return (None, text.len() - tail.len() + usize::from(signed));
             }
-            Some(b'+') => {
-                i += 1;
-                false
-            }
-            _ => false,
         };
-        let start = i;
-        let mut exp: i64 = 0;
-        while let Some(d) = digit(body, i) {
-            exp = (exp * 10 + d as i64).min(100_000);
-            i += 1;
-        }
-        if i == start {
-            return (None, sign_len + i);
-        }
-        scale += if exp_negative { -exp } else { exp };
+        scale += exp;
+        rest = after;
     }
-    let used = sign_len + i;
+    let used = text.len() - rest.len();
     let magnitude = if digits <= 19 && mantissa == 0 {
         0.0
     } else if digits <= 19 && mantissa < (1u64 << 53) && (-22..=22).contains(&scale) {
@@ -329,20 +300,113 @@ pub(crate) fn scan_float(text: &[u8]) -> (Option<f64>, usize) {
             m / POW10[(-scale) as usize]
         }
     } else {
-        // Rare (long or extreme numbers): the standard library is exact.
-        let exact = std::str::from_utf8(&text[..used])
-            .ok()
-            .and_then(|t| t.parse().ok());
-        return (exact, used);
+        return (slow_parse(&text[..used]), used);
     };
     (Some(if negative { -magnitude } else { magnitude }), used)
 }
 
-/// The decimal digit at `bytes[i]`, if it is one.
-#[inline]
-fn digit(bytes: &[u8], i: usize) -> Option<u64> {
-    let d = bytes.get(i)?.wrapping_sub(b'0');
-    (d < 10).then_some(u64::from(d))
+/// Folds the leading decimal digits of `bytes` into `mantissa` (wrapping
+/// past 19 digits; the caller checks the count). Returns the new mantissa,
+/// how many digits there were and the bytes after them. (An eight-bytes-
+/// at-a-time SWAR version measured slower here: wire numbers are short.)
+#[inline(always)]
+fn accumulate_digits(mut bytes: &[u8], mut mantissa: u64) -> (u64, usize, &[u8]) {
+    let start = bytes.len();
+    while let [b, tail @ ..] = bytes {
+        let d = b.wrapping_sub(b'0');
+        if d >= 10 {
+            break;
+        }
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+        bytes = tail;
+    }
+    (mantissa, start - bytes.len(), bytes)
+}
+
+/// The common shape on the wire, `-?digits[.digits]` with at most 15
+/// digits, read without the general grammar's branches: its value and the
+/// bytes after it. `None` (the caller then uses [`scan_float`]) for any
+/// other shape, and when `delimits` rejects the byte after the number.
+/// At most 15 digits means the mantissa is below 2^53 and the scale within
+/// ±22, so this is exactly Clinger's fast path of [`scan_float`] and gives
+/// bit-identical results.
+#[inline(always)]
+pub(crate) fn scan_plain_decimal(
+    text: &[u8],
+    delimits: impl Fn(u8) -> bool,
+) -> Option<(f64, &[u8])> {
+    let (negative, body) = match text {
+        [b'-', rest @ ..] => (true, rest),
+        _ => (false, text),
+    };
+    let (mut mantissa, int_digits, mut rest) = accumulate_digits(body, 0);
+    let mut fraction_digits = 0;
+    if let [b'.', tail @ ..] = rest {
+        (mantissa, fraction_digits, rest) = accumulate_digits(tail, mantissa);
+    }
+    let digits = int_digits + fraction_digits;
+    if digits == 0 || digits > 15 {
+        return None;
+    }
+    if let Some(&b) = rest.first()
+        && !delimits(b)
+    {
+        return None;
+    }
+    let m = mantissa as f64;
+    // Division by 10^0 = 1 is exact, but skipping it is cheaper.
+    let magnitude = if fraction_digits == 0 {
+        m
+    } else {
+        m / *POW10.get(fraction_digits)?
+    };
+    Some((if negative { -magnitude } else { magnitude }, rest))
+}
+
+/// The signed exponent after `e` and the bytes after it, or `None` if no
+/// digit follows the optional sign. Saturates at ±100 000 (far past any
+/// finite double).
+#[cold]
+fn scan_exponent(text: &[u8]) -> Option<(i64, &[u8])> {
+    let (negative, body) = match text {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, text),
+    };
+    let mut exp: i64 = 0;
+    let mut n = 0;
+    for &b in body {
+        let d = b.wrapping_sub(b'0');
+        if d >= 10 {
+            break;
+        }
+        exp = (exp * 10 + i64::from(d)).min(100_000);
+        n += 1;
+    }
+    if n == 0 {
+        return None;
+    }
+    Some((if negative { -exp } else { exp }, &body[n..]))
+}
+
+/// `nan` / `inf` after the optional sign (`body` starts after the sign).
+#[cold]
+fn scan_special(body: &[u8], negative: bool, sign_len: usize) -> (Option<f64>, usize) {
+    for (word, magnitude) in [(b"nan", f64::NAN), (b"inf", f64::INFINITY)] {
+        if body.starts_with(word) {
+            return (
+                Some(if negative { -magnitude } else { magnitude }),
+                sign_len + 3,
+            );
+        }
+    }
+    (None, sign_len)
+}
+
+/// Rare (long or extreme numbers): the standard library is exact.
+#[cold]
+fn slow_parse(number: &[u8]) -> Option<f64> {
+    std::str::from_utf8(number).ok()?.parse().ok()
 }
 
 /// Parses a whole token as an `i32`: optional sign and decimal digits only.
@@ -466,6 +530,46 @@ mod tests {
         ] {
             assert_eq!(parse_float(bad), None, "{:?}", String::from_utf8_lossy(bad));
         }
+    }
+
+    /// The plain-decimal fast path and the general scanner agree bit for
+    /// bit with each other and with the standard library wherever the fast
+    /// path answers, and it declines numbers followed by a non-delimiter.
+    #[test]
+    fn plain_decimal_path_matches_general_scanner() {
+        use proptest::prelude::*;
+        let number = "[-+]?[0-9]{0,20}(\\.[0-9]{0,20})?([eE][-+]?[0-9]{1,3})?";
+        let next = prop_oneof![
+            Just(""),
+            Just(" "),
+            Just(")"),
+            Just("x"),
+            Just("."),
+            Just("e")
+        ];
+        proptest!(ProptestConfig::with_cases(20_000), |(text in number, after in next)| {
+            let input = format!("{text}{after}");
+            let delimits = |b: u8| b == b' ' || b == b')';
+            let general = scan_float(input.as_bytes());
+            if let Some((value, rest)) = scan_plain_decimal(input.as_bytes(), delimits) {
+                // `after` may extend the number ("0" + "." reads "0.").
+                let used = input.len() - rest.len();
+                prop_assert!(rest.first().is_none_or(|&b| delimits(b)), "{}", input);
+                let exact: f64 = input[..used].parse().unwrap();
+                prop_assert_eq!(value.to_bits(), exact.to_bits(), "{}", input);
+                prop_assert_eq!(general.0.map(f64::to_bits), Some(value.to_bits()));
+                prop_assert_eq!(general.1, used);
+            } else if let (Some(v), used) = general
+                && used == text.len()
+                && text.len() <= 16
+                && !text.contains(['e', 'E', '+'])
+                && input.as_bytes().get(used).is_none_or(|&b| delimits(b))
+            {
+                // Short plain decimals must take the fast path.
+                prop_assert!(text.trim_start_matches('-').chars().filter(char::is_ascii_digit).count() > 15,
+                    "{} ({}) declined", text, v);
+            }
+        });
     }
 
     #[test]

@@ -158,27 +158,66 @@ impl SensorField {
     }
 
     /// The field with this wire name (case-sensitive, as on the server).
+    #[inline]
     pub fn from_name(name: &[u8]) -> Option<Self> {
+        // The first byte narrows 19 names to at most four; each candidate is
+        // then one fixed-length comparison, inlined (no `memcmp` call).
         Some(match name {
-            b"angle" => Self::Angle,
-            b"curLapTime" => Self::CurLapTime,
-            b"damage" => Self::Damage,
-            b"distFromStart" => Self::DistFromStart,
-            b"distRaced" => Self::DistRaced,
-            b"fuel" => Self::Fuel,
-            b"gear" => Self::Gear,
-            b"lastLapTime" => Self::LastLapTime,
-            b"opponents" => Self::Opponents,
-            b"racePos" => Self::RacePos,
-            b"rpm" => Self::Rpm,
-            b"speedX" => Self::SpeedX,
-            b"speedY" => Self::SpeedY,
-            b"speedZ" => Self::SpeedZ,
-            b"track" => Self::Track,
-            b"trackPos" => Self::TrackPos,
-            b"wheelSpinVel" => Self::WheelSpinVel,
-            b"z" => Self::Z,
-            b"focus" => Self::Focus,
+            [b'a', ..] => match name {
+                b"angle" => Self::Angle,
+                _ => return None,
+            },
+            [b'c', ..] => match name {
+                b"curLapTime" => Self::CurLapTime,
+                _ => return None,
+            },
+            [b'd', ..] => match name {
+                b"damage" => Self::Damage,
+                b"distFromStart" => Self::DistFromStart,
+                b"distRaced" => Self::DistRaced,
+                _ => return None,
+            },
+            [b'f', ..] => match name {
+                b"fuel" => Self::Fuel,
+                b"focus" => Self::Focus,
+                _ => return None,
+            },
+            [b'g', ..] => match name {
+                b"gear" => Self::Gear,
+                _ => return None,
+            },
+            [b'l', ..] => match name {
+                b"lastLapTime" => Self::LastLapTime,
+                _ => return None,
+            },
+            [b'o', ..] => match name {
+                b"opponents" => Self::Opponents,
+                _ => return None,
+            },
+            [b'r', ..] => match name {
+                b"racePos" => Self::RacePos,
+                b"rpm" => Self::Rpm,
+                _ => return None,
+            },
+            [b's', ..] => match name {
+                b"speedX" => Self::SpeedX,
+                b"speedY" => Self::SpeedY,
+                b"speedZ" => Self::SpeedZ,
+                _ => return None,
+            },
+            [b't', ..] => match name {
+                b"track" => Self::Track,
+                b"trackPos" => Self::TrackPos,
+                _ => return None,
+            },
+            [b'w', ..] => match name {
+                b"wheelSpinVel" => Self::WheelSpinVel,
+                _ => return None,
+            },
+            [b'z', ..] => match name {
+                b"z" => Self::Z,
+                _ => return None,
+            },
             _ => return None,
         })
     }
@@ -439,5 +478,40 @@ impl SensorFrame {
         reals(out, "wheelSpinVel", &self.wheel_spin_vel);
         reals(out, "z", &[self.z]);
         reals(out, "focus", &self.focus);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn from_name_finds_every_field_and_only_exact_names() {
+        for field in SensorField::ALL {
+            assert_eq!(SensorField::from_name(field.name().as_bytes()), Some(field));
+        }
+        for near_miss in [
+            &b""[..],
+            b"Angle",
+            b"angl",
+            b"angles",
+            b"speedW",
+            b"speed",
+            b"trackPo",
+            b"trackPoss",
+            b"focusX",
+            b"fuels",
+            b"rpn",
+            b"zz",
+            b"dist",
+            b"wheelSpinVe1",
+        ] {
+            assert_eq!(
+                SensorField::from_name(near_miss),
+                None,
+                "{:?}",
+                String::from_utf8_lossy(near_miss)
+            );
+        }
     }
 }

@@ -365,11 +365,8 @@ impl Simulation {
         // by at most ~2 m, so outside ±60 m the counter cannot miss a crossing.
         let d = self.here.dist_from_start;
         if !(LINE_WATCH..self.track.length() - LINE_WATCH).contains(&d) {
-            let (x, y, yaw) = self.car.pose();
-            let dist = self
-                .track
-                .locate_from(self.here.piece, x, y, yaw)
-                .dist_from_start;
+            let (x, y, _) = self.car.pose();
+            let dist = self.track.dist_from_start_from(self.here.piece, x, y);
             if let Some(LapEvent::Completed(t)) = self.laps.update(dist, time) {
                 lap_time = Some(t);
             }

@@ -41,20 +41,21 @@ pub struct TrackPosition {
 /// Returns `(piece, to_start_local, to_right)`.
 pub fn walk(pieces: &[Piece], hint: usize, x: f64, y: f64) -> (usize, f64, f64) {
     let n = pieces.len();
-    let mut i = hint % n;
+    let mut i = if hint < n { hint } else { hint % n };
     let mut dir = 0i8;
+    // Only the settled piece needs `to_right` (a square root in turns).
     for _ in 0..=n {
         let p = &pieces[i];
-        let (ts, tr) = p.local(x, y);
+        let ts = p.along(x, y);
         let e = p.extent();
         if ts < 0.0 && dir < 1 {
-            i = (i + n - 1) % n;
+            i = if i == 0 { n - 1 } else { i - 1 };
             dir = -1;
         } else if ts > e && dir > -1 {
-            i = (i + 1) % n;
+            i = if i + 1 == n { 0 } else { i + 1 };
             dir = 1;
         } else {
-            return (i, ts, tr);
+            return (i, ts, p.lateral(x, y));
         }
     }
     let (ts, tr) = pieces[i].local(x, y);
@@ -72,12 +73,7 @@ pub fn position(
     let p = &pieces[piece];
     let w = p.width;
     let to_start = p.metres(ts);
-    let mut d = p.lg_from_start + to_start;
-    if d >= length {
-        d -= length;
-    } else if d < 0.0 {
-        d += length;
-    }
+    let d = dist_from_start(p, length, to_start);
     let to_middle = tr - w / 2.0;
     let track_pos = to_middle / (w / 2.0);
     let heading = p.tangent(ts);
@@ -96,6 +92,19 @@ pub fn position(
         angle: wrap_pi(heading - yaw),
         track_heading: heading,
         on_track: track_pos.abs() <= 1.0,
+    }
+}
+
+/// Distance from the start line, in [0, `length`), of a point `to_start`
+/// metres into piece `p`.
+pub fn dist_from_start(p: &Piece, length: f64, to_start: f64) -> f64 {
+    let d = p.lg_from_start + to_start;
+    if d >= length {
+        d - length
+    } else if d < 0.0 {
+        d + length
+    } else {
+        d
     }
 }
 

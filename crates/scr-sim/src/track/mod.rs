@@ -30,6 +30,7 @@ pub use data::{Material, TrackData};
 pub use error::TrackError;
 pub use grid::{GridSpec, LapCrossing, Pose};
 pub use locate::TrackPosition;
+use piece::Banking;
 pub use piece::{LapZone, Piece, PieceKind, Side};
 
 use crate::surface::{Ground, Surface};
@@ -51,6 +52,8 @@ pub struct Track {
     runs: Vec<Piece>,
     /// Run of each piece.
     run_of: Vec<usize>,
+    /// Banking of each piece, for the ground lookups.
+    banking: Vec<Banking>,
 }
 
 /// What lies under a point.
@@ -97,6 +100,7 @@ impl Track {
         let built = build::build(&data)?;
         let index = PieceIndex::new(&built.pieces);
         let (runs, run_of) = ray::merge_runs(&built.pieces);
+        let banking = built.pieces.iter().map(Banking::of).collect();
         Ok(Track {
             data,
             pieces: built.pieces,
@@ -106,6 +110,7 @@ impl Track {
             index,
             runs,
             run_of,
+            banking,
         })
     }
 
@@ -189,6 +194,14 @@ impl Track {
     pub fn locate_from(&self, hint: usize, x: f64, y: f64, yaw: f64) -> TrackPosition {
         let local = locate::walk(&self.pieces, hint, x, y);
         locate::position(&self.pieces, self.length, local, [x, y, yaw])
+    }
+
+    /// [`TrackPosition::dist_from_start`] of `locate_from(hint, x, y, _)`,
+    /// without the rest of the position.
+    pub(crate) fn dist_from_start_from(&self, hint: usize, x: f64, y: f64) -> f64 {
+        let (piece, ts, _) = locate::walk(&self.pieces, hint, x, y);
+        let p = &self.pieces[piece];
+        locate::dist_from_start(p, self.length, p.metres(ts))
     }
 
     /// World pose at `dist` metres from the start line and `lateral` metres
@@ -339,61 +352,73 @@ impl Track {
 
     /// What lies under a located point, and its surface index.
     pub fn zone_at(&self, pos: &TrackPosition) -> (Zone, usize) {
-        let p = &self.pieces[pos.piece];
-        let f = pos.to_start / p.length.max(f64::MIN_POSITIVE);
-        let (side, beyond) = if pos.to_right < 0.0 {
-            (Side::Right, -pos.to_right)
-        } else if pos.to_left < 0.0 {
-            (Side::Left, -pos.to_left)
-        } else {
-            return (Zone::Asphalt, p.surface);
-        };
-        let g = &p.sides[side as usize];
-        let side_w = g.barrier_offset(f.clamp(0.0, 1.0)) - g.border_width;
-        if beyond <= g.border_width && g.border_width > 0.0 {
-            (Zone::Border(side), g.border_surface)
-        } else if beyond <= g.border_width + side_w && side_w > 0.0 {
-            (Zone::Side(side), g.side_surface)
-        } else if side_w > 0.0 {
-            (Zone::Beyond(side), g.side_surface)
-        } else if g.border_width > 0.0 {
-            (Zone::Beyond(side), g.border_surface)
-        } else {
-            (Zone::Beyond(side), p.surface)
-        }
+        zone_in(
+            &self.pieces[pos.piece],
+            pos.to_start,
+            pos.to_right,
+            pos.to_left,
+        )
     }
 
     /// Road height at a located point (elevation, banking; curbs ignored).
     pub fn height_at(&self, pos: &TrackPosition) -> f64 {
-        let p = &self.pieces[pos.piece];
+        self.height_in(pos.piece, pos.to_start, pos.to_right)
+    }
+
+    /// [`Track::height_at`] from piece, metres from its start and `to_right`.
+    fn height_in(&self, piece: usize, to_start: f64, to_right: f64) -> f64 {
+        let p = &self.pieces[piece];
         let ts = match p.kind {
-            PieceKind::Straight => pos.to_start,
-            _ => pos.to_start / p.radius,
+            PieceKind::Straight => to_start,
+            _ => to_start / p.radius,
         };
-        p.height(ts, pos.to_right)
+        p.height_banked(&self.banking[piece], ts, to_right)
     }
 
     /// Ground under `(x, y)` starting the search at `hint`; returns the piece for the next call.
     pub fn surface_from(&self, hint: usize, x: f64, y: f64) -> (Surface, usize) {
-        let pos = self.locate_from(hint, x, y, 0.0);
-        let (_, s) = self.zone_at(&pos);
+        // The same walk and arithmetic as `locate_from`, `zone_at` and
+        // `height_at`, without the fields the ground does not need.
+        let (piece, ts, to_right) = locate::walk(&self.pieces, hint, x, y);
+        let p = &self.pieces[piece];
+        let to_start = p.metres(ts);
+        let (_, s) = zone_in(p, to_start, to_right, p.width - to_right);
         let m = self.materials[s];
         (
             Surface {
                 friction: m.friction,
                 rolling_resistance: m.rolling_resistance,
-                height: self.height_at(&pos),
+                height: self.height_in(piece, to_start, to_right),
             },
-            pos.piece,
+            piece,
         )
     }
 
     /// The nearer barrier to a located point (TORCS TRACK-mode localisation).
     pub fn nearest_barrier(&self, pos: &TrackPosition) -> BarrierContact {
-        let p = &self.pieces[pos.piece];
-        let f = (pos.to_start / p.length.max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
-        let right = pos.to_right + p.sides[0].barrier_offset(f);
-        let left = pos.to_left + p.sides[1].barrier_offset(f);
+        self.barrier_in(pos.piece, pos.to_start, pos.to_right, pos.to_left)
+    }
+
+    /// [`Track::nearest_barrier`] for a world point, searching from `hint`.
+    pub fn nearest_barrier_from(&self, hint: usize, x: f64, y: f64) -> BarrierContact {
+        let (piece, ts, to_right) = locate::walk(&self.pieces, hint, x, y);
+        let p = &self.pieces[piece];
+        self.barrier_in(piece, p.metres(ts), to_right, p.width - to_right)
+    }
+
+    /// [`Track::nearest_barrier`] from piece, metres from its start and the
+    /// distances to its edges.
+    fn barrier_in(
+        &self,
+        piece: usize,
+        to_start: f64,
+        to_right: f64,
+        to_left: f64,
+    ) -> BarrierContact {
+        let p = &self.pieces[piece];
+        let f = (to_start / p.length.max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        let right = to_right + p.sides[0].barrier_offset(f);
+        let left = to_left + p.sides[1].barrier_offset(f);
         let (side, distance) = if right <= left {
             (Side::Right, right)
         } else {
@@ -407,10 +432,31 @@ impl Track {
             material: self.materials[g.barrier_surface],
         }
     }
+}
 
-    /// [`Track::nearest_barrier`] for a world point, searching from `hint`.
-    pub fn nearest_barrier_from(&self, hint: usize, x: f64, y: f64) -> BarrierContact {
-        self.nearest_barrier(&self.locate_from(hint, x, y, 0.0))
+/// What lies under a point of piece `p` at `to_start` metres from its start
+/// and `to_right`/`to_left` from its edges, and its surface index.
+fn zone_in(p: &Piece, to_start: f64, to_right: f64, to_left: f64) -> (Zone, usize) {
+    let f = to_start / p.length.max(f64::MIN_POSITIVE);
+    let (side, beyond) = if to_right < 0.0 {
+        (Side::Right, -to_right)
+    } else if to_left < 0.0 {
+        (Side::Left, -to_left)
+    } else {
+        return (Zone::Asphalt, p.surface);
+    };
+    let g = &p.sides[side as usize];
+    let side_w = g.barrier_offset(f.clamp(0.0, 1.0)) - g.border_width;
+    if beyond <= g.border_width && g.border_width > 0.0 {
+        (Zone::Border(side), g.border_surface)
+    } else if beyond <= g.border_width + side_w && side_w > 0.0 {
+        (Zone::Side(side), g.side_surface)
+    } else if side_w > 0.0 {
+        (Zone::Beyond(side), g.side_surface)
+    } else if g.border_width > 0.0 {
+        (Zone::Beyond(side), g.border_surface)
+    } else {
+        (Zone::Beyond(side), p.surface)
     }
 }
 
@@ -436,4 +482,36 @@ pub fn import_file(path: &Path) -> Result<TrackData, TrackError> {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     import::import_torcs(&text, &name, &path.display().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Track;
+
+    /// The ground and barrier shortcuts against the full localisation they
+    /// replace, along a wavy line across the track and its sides.
+    #[test]
+    fn shortcuts_match_the_full_localisation_bit_for_bit() {
+        for name in ["alpine-1", "e-track-5"] {
+            let t = Track::builtin(name).unwrap();
+            let mut hint = 0;
+            for k in 0..4000 {
+                let d = k as f64 * t.length() / 4000.0;
+                let lateral = 0.8 * t.width() * (k as f64 * 0.05).sin();
+                let pose = t.pose_at(d, lateral);
+                let (x, y) = (pose.x, pose.y);
+                let pos = t.locate_from(hint, x, y, 0.0);
+                let (surface, piece) = t.surface_from(hint, x, y);
+                assert_eq!(piece, pos.piece);
+                let (_, s) = t.zone_at(&pos);
+                assert_eq!(surface.friction, t.material(s).friction);
+                assert_eq!(surface.height.to_bits(), t.height_at(&pos).to_bits());
+                let barrier = t.nearest_barrier_from(hint, x, y);
+                assert_eq!(barrier, t.nearest_barrier(&pos));
+                let dist = t.dist_from_start_from(hint, x, y);
+                assert_eq!(dist.to_bits(), pos.dist_from_start.to_bits());
+                hint = piece;
+            }
+        }
+    }
 }

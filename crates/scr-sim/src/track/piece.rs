@@ -193,6 +193,28 @@ impl Piece {
         }
     }
 
+    /// The `to_start` half of [`Piece::local`] alone (no square root): what
+    /// a walk needs to decide whether a point falls inside the piece.
+    pub fn along(&self, x: f64, y: f64) -> f64 {
+        match self.kind {
+            PieceKind::Straight => {
+                let [c, s] = self.dir;
+                (x - self.start_right[0]) * c + (y - self.start_right[1]) * s
+            }
+            PieceKind::Left | PieceKind::Right => {
+                let dx = x - self.center[0];
+                let dy = y - self.center[1];
+                let [mx, my] = self.radial[1];
+                let rel = atan2_near_zero(mx * dy - my * dx, mx * dx + my * dy);
+                if self.kind == PieceKind::Left {
+                    rel + 0.5 * self.arc
+                } else {
+                    0.5 * self.arc - rel
+                }
+            }
+        }
+    }
+
     /// Longitudinal extent of `to_start`: length for straights, arc for turns.
     pub fn extent(&self) -> f64 {
         match self.kind {
@@ -256,12 +278,18 @@ impl Piece {
     /// edge, banking linear along the piece; beyond the edges the border and
     /// side either continue the banking or stay level.
     pub fn height(&self, to_start: f64, to_right: f64) -> f64 {
+        self.height_banked(&Banking::of(self), to_start, to_right)
+    }
+
+    /// [`Piece::height`] with the piece's banking computed beforehand.
+    pub(crate) fn height_banked(&self, bank: &Banking, to_start: f64, to_right: f64) -> f64 {
         let f = self.fraction(to_start).clamp(0.0, 1.0);
-        let [zsl, zsr, zel, zer] = self.z;
+        let [_, zsr, _, zer] = self.z;
         let w = self.width;
-        let bank_s = (zsl - zsr).atan2(w);
-        let bank_e = (zel - zer).atan2(w);
-        let tan_bank = (bank_s + f * (bank_e - bank_s)).tan();
+        let tan_bank = match bank.tan_constant {
+            Some(t) => t,
+            None => (bank.start + f * (bank.end - bank.start)).tan(),
+        };
         let z_right = zsr + f * (zer - zsr);
         if to_right < 0.0 {
             let banked = self.sides[Side::Right as usize].banked;
@@ -281,9 +309,112 @@ impl Piece {
     }
 }
 
+/// A piece's banking angles at its start and end, radians (positive: left
+/// edge higher), precomputed for the ground lookups of every physics step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Banking {
+    start: f64,
+    end: f64,
+    /// `tan` of the banking when it is the same all along the piece (most
+    /// pieces): then `start + f·(end − start)` is `start` for every `f`, bit
+    /// for bit. Left out for a −0 start, where `−0 + 0` would flip the sign.
+    tan_constant: Option<f64>,
+}
+
+impl Banking {
+    /// The banking of `p`.
+    pub(crate) fn of(p: &Piece) -> Banking {
+        let [zsl, zsr, zel, zer] = p.z;
+        let start = (zsl - zsr).atan2(p.width);
+        let end = (zel - zer).atan2(p.width);
+        let constant = start == end && !(start == 0.0 && start.is_sign_negative());
+        Banking {
+            start,
+            end,
+            tan_constant: constant.then(|| start.tan()),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::atan2_near_zero;
+    use super::{Piece, Side, atan2_near_zero};
+    use crate::track::Track;
+
+    /// Points around every piece of the banked, curvy built-in tracks: on the
+    /// asphalt, on the sides, and before, inside and after the piece.
+    fn probes(p: &Piece) -> Vec<[f64; 2]> {
+        let e = p.extent();
+        let mut out = Vec::new();
+        for f in [-0.3, 0.0, 0.01, 0.5, 0.99, 1.0, 1.3] {
+            for tr in [-9.0, -0.5, 0.0, 0.3 * p.width, p.width, p.width + 4.0] {
+                out.push(p.global(f * e, tr));
+            }
+        }
+        out
+    }
+
+    fn tracks() -> Vec<Track> {
+        ["alpine-1", "e-track-2", "forza"]
+            .iter()
+            .map(|n| Track::builtin(n).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn along_and_lateral_are_the_halves_of_local_bit_for_bit() {
+        for t in tracks() {
+            for p in t.pieces() {
+                for [x, y] in probes(p) {
+                    let (ts, tr) = p.local(x, y);
+                    assert_eq!(p.along(x, y).to_bits(), ts.to_bits(), "{x} {y}");
+                    assert_eq!(p.lateral(x, y).to_bits(), tr.to_bits(), "{x} {y}");
+                }
+            }
+        }
+    }
+
+    /// The road height as it was computed before the banking was cached.
+    fn height_uncached(p: &Piece, to_start: f64, to_right: f64) -> f64 {
+        let f = p.fraction(to_start).clamp(0.0, 1.0);
+        let [zsl, zsr, zel, zer] = p.z;
+        let w = p.width;
+        let bank_s = (zsl - zsr).atan2(w);
+        let bank_e = (zel - zer).atan2(w);
+        let tan_bank = (bank_s + f * (bank_e - bank_s)).tan();
+        let z_right = zsr + f * (zer - zsr);
+        if to_right < 0.0 {
+            let banked = p.sides[Side::Right as usize].banked;
+            z_right + if banked { to_right * tan_bank } else { 0.0 }
+        } else if to_right > w {
+            let banked = p.sides[Side::Left as usize].banked;
+            z_right
+                + w * tan_bank
+                + if banked {
+                    (to_right - w) * tan_bank
+                } else {
+                    0.0
+                }
+        } else {
+            z_right + to_right * tan_bank
+        }
+    }
+
+    #[test]
+    fn cached_banking_gives_the_uncached_height_bit_for_bit() {
+        let mut banked = 0;
+        for t in tracks() {
+            for p in t.pieces() {
+                banked += usize::from(p.z[0] != p.z[1]);
+                for [x, y] in probes(p) {
+                    let (ts, tr) = p.local(x, y);
+                    let want = height_uncached(p, ts, tr);
+                    assert_eq!(p.height(ts, tr).to_bits(), want.to_bits(), "{ts} {tr}");
+                }
+            }
+        }
+        assert!(banked > 10, "the probes must cover banked pieces");
+    }
 
     #[test]
     fn short_atan2_matches_the_library() {
