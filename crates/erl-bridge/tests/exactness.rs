@@ -1,0 +1,443 @@
+//! Property tests: a converted genome computes what neat-core's network computes, the
+//! layering keeps every dependency with the fewest proxies, and conversion round-trips.
+
+use std::collections::BTreeSet;
+
+use burn::module::{Module, ModuleMapper, Param};
+use burn::tensor::{Device, Tensor, TensorData};
+use ddpg_burn::{Actor, FrozenActor};
+use erl_bridge::{AbsentConnections, ConvertError, ConvertOptions, GenomeActor, Layering, Unit};
+use neat_core::config::GenomeConfig;
+use neat_core::{
+    Activation, Aggregation, Config, ConnectionGene, FeedForwardNetwork, Genome, NodeGene, NodeKey,
+};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const TOL: f64 = 1e-5;
+
+/// Activations whose f32 and f64 forms stay within the tolerance on moderate inputs
+/// (inv, log, exp, square and cube amplify rounding without bound).
+const HIDDEN: [Activation; 13] = [
+    Activation::Tanh,
+    Activation::Sigmoid,
+    Activation::Relu,
+    Activation::Identity,
+    Activation::Clamped,
+    Activation::Gauss,
+    Activation::Sin,
+    Activation::Abs,
+    Activation::Hat,
+    Activation::Elu,
+    Activation::Lelu,
+    Activation::Selu,
+    Activation::Softplus,
+];
+const OUTPUT: [Activation; 4] = [
+    Activation::Tanh,
+    Activation::Sigmoid,
+    Activation::Clamped,
+    Activation::Hat,
+];
+
+/// A config with `inputs` inputs and `outputs` outputs (the thesis's NEAT ranges).
+fn config(inputs: usize, outputs: usize) -> Config {
+    let mut c = Config::thesis_neat();
+    c.genome.num_inputs = inputs;
+    c.genome.num_outputs = outputs;
+    c
+}
+
+/// A random feed-forward genome: hidden nodes and outputs in a random order, links only
+/// forward in that order (so skips over several layers are common), some disabled, some
+/// hidden nodes dangling (no input, or feeding nothing).
+fn random_genome(rng: &mut ChaCha8Rng, gc: &GenomeConfig) -> Genome {
+    let mut g = Genome::empty(1);
+    let n_hidden = rng.random_range(0..9usize);
+    let mut hidden: BTreeSet<NodeKey> = BTreeSet::new();
+    while hidden.len() < n_hidden {
+        hidden.insert(rng.random_range(gc.num_outputs as NodeKey..400));
+    }
+    let mut order: Vec<NodeKey> = hidden.iter().copied().chain(gc.output_keys()).collect();
+    for i in (1..order.len()).rev() {
+        order.swap(i, rng.random_range(0..=i));
+    }
+    for &k in &order {
+        let is_output = gc.is_output(k);
+        let activation = if is_output {
+            OUTPUT[rng.random_range(0..OUTPUT.len())]
+        } else {
+            HIDDEN[rng.random_range(0..HIDDEN.len())]
+        };
+        let response = if rng.random_bool(0.5) {
+            1.0
+        } else {
+            rng.random_range(0.5..1.5)
+        };
+        g.nodes.insert(
+            k,
+            NodeGene {
+                key: k,
+                bias: rng.random_range(-2.0..2.0),
+                response,
+                activation,
+                aggregation: Aggregation::Sum,
+            },
+        );
+    }
+    let density = rng.random_range(0.15..0.6);
+    let inputs = gc.input_keys();
+    for (pos, &t) in order.iter().enumerate() {
+        let sources = inputs.iter().chain(&order[..pos]);
+        for &s in sources {
+            if rng.random_bool(density) {
+                let weight = rng.random_range(-2.5..2.5);
+                let enabled = rng.random_bool(0.85);
+                g.connections.insert(
+                    (s, t),
+                    ConnectionGene {
+                        key: (s, t),
+                        weight,
+                        enabled,
+                    },
+                );
+            }
+        }
+    }
+    g
+}
+
+fn neat_outputs(genome: &Genome, config: &Config, obs: &[f32]) -> Vec<f64> {
+    let mut net = FeedForwardNetwork::create(genome, config).unwrap();
+    net.activate_to_vec(&obs.iter().map(|&x| f64::from(x)).collect::<Vec<_>>())
+        .unwrap()
+}
+
+fn actor_outputs(actor: &GenomeActor, obs: &[f32], batch: usize, device: &Device) -> Vec<f32> {
+    let width = obs.len() / batch;
+    let x = Tensor::<2>::from_data(TensorData::new(obs.to_vec(), [batch, width]), device);
+    actor.forward(x).into_data().try_to_vec::<f32>().unwrap()
+}
+
+/// Checks that every dependency is carried, every proxy is needed, and none is doubled.
+fn check_layering(l: &Layering, gc: &GenomeConfig) {
+    let layers = l.layers();
+    let depth = l.depth();
+    assert_eq!(
+        layers[0],
+        gc.input_keys()
+            .into_iter()
+            .map(Unit::Node)
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(
+        layers[depth].iter().map(|u| u.origin()).collect::<Vec<_>>(),
+        gc.output_keys()
+    );
+    for (li, units) in layers.iter().enumerate() {
+        let distinct: BTreeSet<Unit> = units.iter().copied().collect();
+        assert_eq!(distinct.len(), units.len(), "layer {li} repeats a unit");
+        for &u in units {
+            match u {
+                Unit::Node(k) => assert_eq!(l.layer_of(k), Some(li)),
+                Unit::Proxy(v) => {
+                    let lv = l.layer_of(v).expect("a proxy's origin is placed");
+                    assert!(
+                        lv < li,
+                        "proxy of {v} in layer {li} but {v} is computed in {lv}"
+                    );
+                    let read_later = l
+                        .edges()
+                        .iter()
+                        .any(|&(s, t)| s == v && l.layer_of(t).unwrap() > li);
+                    assert!(
+                        read_later || gc.is_output(v),
+                        "proxy of {v} in layer {li} is not needed"
+                    );
+                }
+            }
+        }
+    }
+    for &(s, t) in l.edges() {
+        let (ls, lt) = (l.layer_of(s).unwrap(), l.layer_of(t).unwrap());
+        assert!(ls < lt, "edge {s}->{t} goes from layer {ls} to {lt}");
+        for k in ls..lt {
+            assert!(
+                l.carrier(k, s).is_some(),
+                "edge {s}->{t}: {s} is not carried in layer {k}"
+            );
+        }
+    }
+    // The fewest proxies: each node needs one per layer between its own and its last reader.
+    let mut expected = 0;
+    for (v, lv) in l.placed() {
+        let mut last = l
+            .edges()
+            .iter()
+            .filter(|e| e.0 == v)
+            .map(|e| l.layer_of(e.1).unwrap() - 1)
+            .max()
+            .unwrap_or(lv);
+        if gc.is_output(v) {
+            last = depth;
+        }
+        expected += last.saturating_sub(lv);
+    }
+    assert_eq!(l.proxy_count(), expected);
+    let p = l.parameter_count();
+    assert_eq!(p.connection_weights, l.edges().len());
+    assert_eq!(p.node_biases, l.placed().filter(|&(_, lv)| lv > 0).count());
+}
+
+/// Adds a small deterministic offset to every parameter (a stand-in for training).
+struct Nudge(u32);
+
+impl ModuleMapper for Nudge {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        self.0 += 1;
+        let k = self.0 as f32;
+        param.map(|t| {
+            let shape = t.shape();
+            let n = shape.num_elements();
+            let offsets: Vec<f32> = (0..n)
+                .map(|i| 0.01 * ((i as f32 * 0.7 + k).sin()))
+                .collect();
+            let device = t.device();
+            t + Tensor::<1>::from_data(TensorData::new(offsets, [n]), &device).reshape(shape)
+        })
+    }
+}
+
+fn check_genome(seed: u64, absent: AbsentConnections) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (n_in, n_out) = (rng.random_range(1..7usize), rng.random_range(1..4usize));
+    let config = config(n_in, n_out);
+    let gc = &config.genome;
+    let genome = random_genome(&mut rng, gc);
+    let device = Device::flex();
+    let layering = Layering::of_genome(&genome, gc).unwrap();
+    check_layering(&layering, gc);
+
+    let actor = GenomeActor::from_genome(&genome, gc, ConvertOptions { absent }, &device).unwrap();
+    assert_eq!((actor.obs_dim(), actor.act_dim()), (n_in, n_out));
+    let batch = 4;
+    let obs: Vec<f32> = (0..batch * n_in)
+        .map(|_| rng.random_range(-1.0..1.0))
+        .collect();
+    let ours = actor_outputs(&actor, &obs, batch, &device);
+    let mut frozen = actor.to_frozen();
+    for b in 0..batch {
+        let x = &obs[b * n_in..(b + 1) * n_in];
+        let want = neat_outputs(&genome, &config, x);
+        let mut fast = vec![0.0f32; n_out];
+        frozen.act(x, &mut fast);
+        for o in 0..n_out {
+            let got = f64::from(ours[b * n_out + o]);
+            assert!(
+                (got - want[o]).abs() <= TOL,
+                "seed {seed}: output {o}: burn {got}, neat {}",
+                want[o]
+            );
+            let got = f64::from(fast[o]);
+            assert!(
+                (got - want[o]).abs() <= TOL,
+                "seed {seed}: output {o}: frozen {got}, neat {}",
+                want[o]
+            );
+        }
+    }
+
+    // Untrained: the genome comes back bit for bit.
+    let mut back = actor.to_genome().unwrap();
+    back.fitness = genome.fitness;
+    assert_eq!(back, genome, "seed {seed}");
+
+    // "Trained": the genome written back computes what the actor computes.
+    let trained = actor.clone().map(&mut Nudge(0));
+    let ours = actor_outputs(&trained, &obs, batch, &device);
+    let back = match trained.to_genome() {
+        Ok(g) => g,
+        // Two new connections that each close no cycle may close one together.
+        Err(ConvertError::WouldCycle { .. }) if absent == AbsentConnections::Trainable => return,
+        Err(e) => panic!("seed {seed}: {e}"),
+    };
+    assert_eq!(
+        back.nodes.keys().collect::<Vec<_>>(),
+        genome.nodes.keys().collect::<Vec<_>>()
+    );
+    if absent == AbsentConnections::Frozen {
+        let kept: Vec<_> = back
+            .connections
+            .values()
+            .map(|c| (c.key, c.enabled))
+            .collect();
+        let orig: Vec<_> = genome
+            .connections
+            .values()
+            .map(|c| (c.key, c.enabled))
+            .collect();
+        assert_eq!(kept, orig, "topology kept");
+    }
+    for b in 0..batch {
+        let want = neat_outputs(&back, &config, &obs[b * n_in..(b + 1) * n_in]);
+        for o in 0..n_out {
+            let got = f64::from(ours[b * n_out + o]);
+            assert!(
+                (got - want[o]).abs() <= TOL,
+                "seed {seed}: trained output {o}: burn {got}, back {}",
+                want[o]
+            );
+        }
+    }
+    // And converting the written-back genome again reproduces the trained actor.
+    let again = GenomeActor::from_genome(&back, gc, ConvertOptions { absent }, &device).unwrap();
+    let twice = actor_outputs(&again, &obs, batch, &device);
+    for (a, b) in twice.iter().zip(&ours) {
+        assert!(
+            (a - b).abs() <= 1e-5,
+            "seed {seed}: reconverted {a} vs trained {b}"
+        );
+    }
+}
+
+/// Seeds per property: each draws its own random genome and inputs.
+const CASES: u64 = 96;
+
+#[test]
+fn converted_genomes_match_neat_core() {
+    for seed in 0..CASES {
+        check_genome(seed, AbsentConnections::Frozen);
+    }
+}
+
+#[test]
+fn trainable_absent_connections_round_trip() {
+    for seed in 1000..1000 + CASES {
+        check_genome(seed, AbsentConnections::Trainable);
+    }
+}
+
+#[test]
+fn thesis_sized_genome_has_one_hidden_layer_of_five_with_two_proxies() {
+    let genome = erl_bridge_test_genome();
+    let config = Config::thesis_erl();
+    let l = Layering::of_genome(&genome, &config.genome).unwrap();
+    assert_eq!(l.widths(), vec![5, 2]);
+    assert_eq!(l.proxy_count(), 2);
+}
+
+fn erl_bridge_test_genome() -> Genome {
+    erl_bridge::example::thesis_shaped_genome()
+}
+
+#[test]
+fn non_sum_aggregation_is_refused_by_name() {
+    let mut genome = erl_bridge_test_genome();
+    genome.nodes.get_mut(&65).unwrap().aggregation = Aggregation::Product;
+    let err = GenomeActor::from_genome(
+        &genome,
+        &Config::thesis_erl().genome,
+        ConvertOptions::default(),
+        &Device::flex(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        err,
+        ConvertError::Aggregation {
+            node: 65,
+            aggregation: Aggregation::Product
+        }
+    );
+    assert_eq!(
+        err.to_string(),
+        "node 65 aggregates with `product`; only `sum` maps to a dense layer"
+    );
+}
+
+#[test]
+fn unbounded_activations_match_within_relative_tolerance() {
+    // inv, log, exp, square, cube: exact formulas, compared relative to the value.
+    let config = config(2, 1);
+    for act in [
+        Activation::Inv,
+        Activation::Log,
+        Activation::Exp,
+        Activation::Square,
+        Activation::Cube,
+    ] {
+        let mut g = Genome::empty(1);
+        g.nodes.insert(
+            0,
+            NodeGene {
+                key: 0,
+                bias: 0.2,
+                response: 1.0,
+                activation: Activation::Tanh,
+                aggregation: Aggregation::Sum,
+            },
+        );
+        g.nodes.insert(
+            9,
+            NodeGene {
+                key: 9,
+                bias: 0.3,
+                response: 0.8,
+                activation: act,
+                aggregation: Aggregation::Sum,
+            },
+        );
+        for (k, w) in [
+            ((-1, 9), 0.7),
+            ((-2, 9), -0.4),
+            ((9, 0), 0.25),
+            ((-2, 0), 1.0),
+        ] {
+            g.connections.insert(
+                k,
+                ConnectionGene {
+                    key: k,
+                    weight: w,
+                    enabled: true,
+                },
+            );
+        }
+        let actor = GenomeActor::from_genome(
+            &g,
+            &config.genome,
+            ConvertOptions::default(),
+            &Device::flex(),
+        )
+        .unwrap();
+        for x in [[0.5f32, -0.5], [0.9, 0.1], [-0.3, 0.6]] {
+            let want = neat_outputs(&g, &config, &x)[0];
+            let got = f64::from(actor_outputs(&actor, &x, 1, &Device::flex())[0]);
+            assert!((got - want).abs() <= TOL, "{act}: burn {got}, neat {want}");
+        }
+    }
+}
+
+#[test]
+fn cyclic_genome_is_refused() {
+    let config = config(1, 1);
+    let mut g = erl_bridge_test_genome();
+    g.connections.clear();
+    g.nodes.retain(|&k, _| k == 0 || k == 65);
+    for k in [(-1, 65), (65, 0), (0, 65)] {
+        g.connections.insert(
+            k,
+            ConnectionGene {
+                key: k,
+                weight: 1.0,
+                enabled: true,
+            },
+        );
+    }
+    let err = GenomeActor::from_genome(
+        &g,
+        &config.genome,
+        ConvertOptions::default(),
+        &Device::flex(),
+    )
+    .unwrap_err();
+    assert!(matches!(err, ConvertError::Cycle { .. }), "{err}");
+}
