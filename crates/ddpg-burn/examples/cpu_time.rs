@@ -1,0 +1,104 @@
+//! Per-call CPU time (not wall time) of acting and updating, read from
+//! `/proc/thread-self/schedstat`, so figures stay meaningful on a shared, loaded machine.
+//! Linux only. `cargo run -p ddpg-burn --release --example cpu_time [--features ndarray]`
+
+use std::hint::black_box;
+
+use burn::tensor::{Tensor, TensorData};
+use ddpg_burn::{
+    Actor, Backend, Ddpg, DdpgConfig, FrozenActor, MlpActor, THESIS_TEXT_BATCH_SIZE, Transition,
+    seeded,
+};
+use rand::RngExt;
+
+const OBS: usize = 12;
+const ACT: usize = 2;
+
+/// Nanoseconds this thread has run on a CPU.
+fn cpu_ns() -> u64 {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").expect("Linux schedstat");
+    s.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+/// Median over `rounds` of the CPU time per call of `f`, each round `calls` calls.
+fn median_cpu_us(rounds: usize, calls: usize, mut f: impl FnMut()) -> f64 {
+    for _ in 0..calls {
+        f();
+    }
+    let mut per_call: Vec<f64> = (0..rounds)
+        .map(|_| {
+            let t = cpu_ns();
+            for _ in 0..calls {
+                f();
+            }
+            (cpu_ns() - t) as f64 / calls as f64 / 1e3
+        })
+        .collect();
+    per_call.sort_by(f64::total_cmp);
+    per_call[rounds / 2]
+}
+
+fn full_agent(backend: Backend) -> Ddpg<MlpActor> {
+    let config = DdpgConfig {
+        batch_size: THESIS_TEXT_BATCH_SIZE,
+        checkpoint_every: 0,
+        ..DdpgConfig::thesis()
+    };
+    let mut agent = Ddpg::mlp(OBS, ACT, config, &backend.device());
+    let mut rng = seeded(42, 0);
+    let mut v = |n: usize| -> Vec<f32> { (0..n).map(|_| rng.random_range(-1.0..1.0)).collect() };
+    for _ in 0..agent.config().buffer_size {
+        let (obs, act, next, r) = (v(OBS), v(ACT), v(OBS), v(1)[0]);
+        let t = Transition {
+            obs: &obs,
+            action: &act,
+            reward: r,
+            next_obs: &next,
+            terminated: r > 0.95,
+        };
+        agent.observe(&t).unwrap();
+    }
+    agent
+}
+
+fn main() {
+    let obs: Vec<f32> = (0..OBS).map(|i| (i as f32 * 0.37).sin()).collect();
+    #[allow(unused_mut)]
+    let mut backends = vec![("flex", Backend::Flex)];
+    #[cfg(feature = "ndarray")]
+    backends.push(("ndarray", Backend::NdArray));
+    println!("what | median CPU µs per call");
+    for (name, backend) in backends {
+        let device = backend.device();
+        let actor = MlpActor::new(OBS, [150, 300], ACT, &mut seeded(0, 0), &device);
+        let us = median_cpu_us(21, 2_000, || {
+            let x = Tensor::<2>::from_data(TensorData::new(obs.clone(), [1, OBS]), &device);
+            black_box(actor.forward(x).into_data());
+        });
+        println!("actor batch 1, burn {name} forward | {us:.2}");
+        let mut agent = Ddpg::new(actor, DdpgConfig::thesis());
+        let us = median_cpu_us(21, 2_000, || {
+            black_box(agent.act(&obs, false));
+        });
+        println!("actor batch 1, Ddpg::act ({name}) | {us:.2}");
+        let mut agent = full_agent(backend);
+        let us = median_cpu_us(11, 100, || {
+            black_box(agent.update().unwrap());
+        });
+        println!("update, batch 64, full 100k buffer ({name}) | {us:.1}");
+    }
+    let actor = MlpActor::new(
+        OBS,
+        [150, 300],
+        ACT,
+        &mut ddpg_burn::seeded(0, 0),
+        &Backend::Flex.device(),
+    );
+    let mut frozen = actor.freeze();
+    let mut out = [0.0_f32; ACT];
+    let us = median_cpu_us(21, 20_000, || {
+        frozen.act(black_box(&obs), &mut out);
+        black_box(out);
+    });
+    println!("actor batch 1, FrozenMlp | {us:.2}");
+}

@@ -1,0 +1,80 @@
+//! Hyperparameters, named as in the DDPG paper and the thesis's Appendix B.
+
+use serde::{Deserialize, Serialize};
+
+/// Batch size stated in the thesis text (§3.4); Appendix B's code uses 32.
+pub const THESIS_TEXT_BATCH_SIZE: usize = 64;
+
+/// Every DDPG hyperparameter in one place (CleanRL style).
+///
+/// [`DdpgConfig::thesis`] is the preset the thesis trained with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DdpgConfig {
+    /// Hidden layer widths of both actor and critic (thesis §3.4: 150 then 300, ReLU).
+    pub hidden: [usize; 2],
+    /// Replay buffer capacity (`BUFFER_SIZE`).
+    pub buffer_size: usize,
+    /// Minibatch size (`BATCH_SIZE`).
+    pub batch_size: usize,
+    /// Discount factor γ (`GAMMA`).
+    pub gamma: f32,
+    /// Soft target update rate τ: `θ' ← τθ + (1 − τ)θ'` (`TAU`).
+    pub tau: f32,
+    /// Actor learning rate α (`LRA`).
+    pub lr_actor: f64,
+    /// Critic learning rate β (`LRC`).
+    pub lr_critic: f64,
+    /// Environment steps collected before the first update; one update per step afterwards.
+    pub learning_starts: usize,
+    /// Ornstein–Uhlenbeck mean μ (`OU_mu`).
+    pub ou_mu: f32,
+    /// Ornstein–Uhlenbeck mean-reversion rate θ (`OU_theta`).
+    pub ou_theta: f32,
+    /// Ornstein–Uhlenbeck volatility σ (`OU_sigma`).
+    pub ou_sigma: f32,
+    /// Steps over which the noise scale decays linearly from 1 to 0 (`OU_steps`);
+    /// `0` keeps the scale at 1 forever.
+    pub ou_steps: u64,
+    /// Updates between automatic in-memory "last good" checkpoints used by rollback;
+    /// `0` disables them.
+    pub checkpoint_every: u64,
+    /// Seed of every random draw the agent makes (weights, noise, sampling).
+    pub seed: u64,
+}
+
+impl DdpgConfig {
+    /// The thesis configuration (§3.4 and Appendix B), with Appendix B's batch size 32.
+    ///
+    /// The text's batch size is [`THESIS_TEXT_BATCH_SIZE`] (64). Appendix B's `EXPLORE`
+    /// (100 000) is unused there; its `OU_steps` (200 000) sets the noise decay.
+    pub fn thesis() -> Self {
+        Self {
+            hidden: [150, 300],
+            buffer_size: 100_000,
+            batch_size: 32,
+            gamma: 0.99,
+            tau: 0.001,
+            lr_actor: 1e-4,
+            lr_critic: 1e-3,
+            learning_starts: 100,
+            ou_mu: 0.0,
+            ou_theta: 0.6,
+            ou_sigma: 0.3,
+            ou_steps: 200_000,
+            checkpoint_every: 1_000,
+            seed: 0,
+        }
+    }
+
+    /// Same configuration with another seed.
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+}
+
+impl Default for DdpgConfig {
+    fn default() -> Self {
+        Self::thesis()
+    }
+}

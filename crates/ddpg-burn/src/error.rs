@@ -1,0 +1,71 @@
+//! Everything that can go wrong in this crate, typed.
+
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+/// A non-finite value appeared during training.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("training diverged at update {update}: {what} is {value}")]
+pub struct Divergence {
+    /// Which quantity: "critic loss", "actor loss" or "parameter of <network>".
+    pub what: String,
+    /// The offending value (NaN or ±inf).
+    pub value: f32,
+    /// Updates completed before this one.
+    pub update: u64,
+}
+
+/// Errors of the DDPG agent.
+#[derive(Debug, Error)]
+pub enum DdpgError {
+    /// Training produced a non-finite loss or parameter.
+    #[error(transparent)]
+    Diverged(#[from] Divergence),
+    /// A rollback was requested but no good checkpoint exists yet.
+    #[error("no good checkpoint to roll back to (checkpoint_every = {checkpoint_every})")]
+    NoCheckpoint {
+        /// The configured checkpoint period.
+        checkpoint_every: u64,
+    },
+    /// A transition or observation had the wrong width or a non-finite value.
+    #[error("bad {what}: {detail}")]
+    BadInput {
+        /// "observation", "action", "reward" or "next observation".
+        what: &'static str,
+        /// What was wrong with it.
+        detail: String,
+    },
+    /// Reading or writing a checkpoint file failed.
+    #[error("checkpoint {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A checkpoint file could not be decoded.
+    #[error("checkpoint {path}: {detail}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What part could not be decoded.
+        detail: String,
+    },
+    /// A checkpoint was written for networks of another shape.
+    #[error(
+        "checkpoint {path} is for obs_dim {file_obs}, act_dim {file_act}; this agent has {obs}, {act}"
+    )]
+    Shape {
+        /// The file.
+        path: PathBuf,
+        /// Observation width in the file.
+        file_obs: usize,
+        /// Action width in the file.
+        file_act: usize,
+        /// This agent's observation width.
+        obs: usize,
+        /// This agent's action width.
+        act: usize,
+    },
+}

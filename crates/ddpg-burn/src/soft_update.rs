@@ -1,0 +1,104 @@
+//! Polyak averaging of target networks: `θ' ← τθ + (1 − τ)θ'`.
+//!
+//! burn 0.22 has no helper for this. A target made by cloning the online module keeps the
+//! online [`ParamId`]s, so a visitor collects the online tensors by id and a mapper blends
+//! each target tensor with its namesake. Any module works, whatever its layers.
+
+use std::collections::HashMap;
+
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
+use burn::tensor::Tensor;
+
+/// Blend `target` towards `online` by `tau`; parameters without an online twin are kept.
+///
+/// `target` lives on the non-autodiff device; `online` may be on the autodiff one.
+pub fn soft_update<M: Module>(target: M, online: &M, tau: f32) -> M {
+    let mut collect = Collect::default();
+    online.visit(&mut collect);
+    target.map(&mut Blend {
+        online: collect.tensors,
+        tau,
+    })
+}
+
+/// A copy of `online` without autodiff, keeping its parameter ids (a fresh target network).
+pub fn detached_copy<M: Module>(online: &M) -> M {
+    online.valid()
+}
+
+#[derive(Default)]
+struct Collect {
+    tensors: HashMap<ParamId, Tensor<1>>,
+}
+
+impl ModuleVisitor for Collect {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let t = param.val().without_autodiff();
+        let n = t.shape().num_elements();
+        self.tensors.insert(param.id, t.reshape([n]));
+    }
+}
+
+struct Blend {
+    online: HashMap<ParamId, Tensor<1>>,
+    tau: f32,
+}
+
+impl ModuleMapper for Blend {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        let Some(online) = self.online.remove(&param.id) else {
+            return param;
+        };
+        let tau = self.tau;
+        param.map(|target| {
+            let online: Tensor<D> = online.reshape(target.shape());
+            // θ' + τ(θ − θ'): three tensor operations per parameter.
+            target.clone() + (online - target).mul_scalar(tau)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actor::{Actor, MlpActor};
+    use crate::rng::seeded;
+    use burn::tensor::Device;
+
+    fn flat(m: &MlpActor) -> Vec<f32> {
+        #[derive(Default)]
+        struct All(Vec<f32>);
+        impl ModuleVisitor for All {
+            fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+                self.0
+                    .extend(p.val().into_data().try_into_vec::<f32>().unwrap());
+            }
+        }
+        let mut all = All::default();
+        m.visit(&mut all);
+        all.0
+    }
+
+    #[test]
+    fn blends_every_parameter_by_tau() {
+        let device = Device::flex();
+        let online = MlpActor::new(3, [4, 5], 2, &mut seeded(1, 0), &device);
+        let target = detached_copy(&online);
+        // Different weights with the same ids: θ = 2θ' + 1.
+        struct Affine;
+        impl ModuleMapper for Affine {
+            fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
+                p.map(|t| t.mul_scalar(2.0).add_scalar(1.0))
+            }
+        }
+        let other = online.clone().map(&mut Affine);
+        let (before, theta) = (flat(&target), flat(&other));
+        let blended = soft_update(target, &other, 0.25);
+        let after = flat(&blended);
+        assert_eq!(after.len(), before.len());
+        for ((a, b), o) in after.iter().zip(&before).zip(&theta) {
+            assert!((a - (0.25 * o + 0.75 * b)).abs() < 1e-6);
+        }
+        assert_eq!(blended.act_dim(), 2);
+    }
+}
