@@ -66,18 +66,37 @@ impl EpisodeLog {
     /// Opens `path` for appending, creating it (with a header) if absent; counts the rows it has.
     pub fn open(path: impl Into<PathBuf>) -> Result<Self, EpisodeLogError> {
         let path = path.into();
-        let rows = if path.exists() { Self::read(&path)?.len() as u64 } else { 0 };
-        let io = |source| EpisodeLogError::Io { path: path.clone(), source };
-        let file = OpenOptions::new().create(true).append(true).open(&path).map_err(io)?;
-        let writer = csv::WriterBuilder::new().has_headers(rows == 0 && file.metadata().map_err(io)?.len() == 0).from_writer(file);
+        let rows = if path.exists() {
+            Self::read(&path)?.len() as u64
+        } else {
+            0
+        };
+        let io = |source| EpisodeLogError::Io {
+            path: path.clone(),
+            source,
+        };
+        let file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .map_err(io)?;
+        let writer = csv::WriterBuilder::new()
+            .has_headers(rows == 0 && file.metadata().map_err(io)?.len() == 0)
+            .from_writer(file);
         Ok(Self { path, writer, rows })
     }
 
     /// Appends one row and flushes it.
     pub fn append(&mut self, record: &EpisodeRecord) -> Result<(), EpisodeLogError> {
-        let csv = |source| EpisodeLogError::Csv { path: self.path.clone(), source };
+        let csv = |source| EpisodeLogError::Csv {
+            path: self.path.clone(),
+            source,
+        };
         self.writer.serialize(record).map_err(csv)?;
-        self.writer.flush().map_err(|source| EpisodeLogError::Io { path: self.path.clone(), source })?;
+        self.writer.flush().map_err(|source| EpisodeLogError::Io {
+            path: self.path.clone(),
+            source,
+        })?;
         self.rows += 1;
         Ok(())
     }
@@ -94,12 +113,17 @@ impl EpisodeLog {
 
     /// Reads every row of an episode log.
     pub fn read(path: &Path) -> Result<Vec<EpisodeRecord>, EpisodeLogError> {
-        let mut reader = csv::Reader::from_path(path)
-            .map_err(|source| EpisodeLogError::Csv { path: path.to_owned(), source })?;
+        let mut reader = csv::Reader::from_path(path).map_err(|source| EpisodeLogError::Csv {
+            path: path.to_owned(),
+            source,
+        })?;
         reader
             .deserialize()
             .collect::<Result<_, _>>()
-            .map_err(|source| EpisodeLogError::Csv { path: path.to_owned(), source })
+            .map_err(|source| EpisodeLogError::Csv {
+                path: path.to_owned(),
+                source,
+            })
     }
 
     /// Keeps the first `rows` rows of the log at `path` (a resumed run drops the episodes
@@ -108,10 +132,21 @@ impl EpisodeLog {
         let records = Self::read(path)?;
         let mut writer = csv::Writer::from_writer(Vec::new());
         for record in records.iter().take(rows) {
-            writer.serialize(record).map_err(|source| EpisodeLogError::Csv { path: path.to_owned(), source })?;
+            writer
+                .serialize(record)
+                .map_err(|source| EpisodeLogError::Csv {
+                    path: path.to_owned(),
+                    source,
+                })?;
         }
-        let bytes = writer.into_inner().map_err(|e| EpisodeLogError::Io { path: path.to_owned(), source: e.into_error() })?;
-        crate::atomic::write_atomic(path, &bytes).map_err(|source| EpisodeLogError::Io { path: path.to_owned(), source })
+        let bytes = writer.into_inner().map_err(|e| EpisodeLogError::Io {
+            path: path.to_owned(),
+            source: e.into_error(),
+        })?;
+        crate::atomic::write_atomic(path, &bytes).map_err(|source| EpisodeLogError::Io {
+            path: path.to_owned(),
+            source,
+        })
     }
 }
 
@@ -147,7 +182,10 @@ mod tests {
         assert_eq!(log.len(), 2);
         log.append(&record(2, None)).unwrap();
         let rows = EpisodeLog::read(&path).unwrap();
-        assert_eq!(rows, vec![record(0, None), record(1, Some(121.25)), record(2, None)]);
+        assert_eq!(
+            rows,
+            vec![record(0, None), record(1, Some(121.25)), record(2, None)]
+        );
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(text.matches("episode,phase,return").count(), 1);
     }
@@ -163,6 +201,9 @@ mod tests {
         drop(log);
         EpisodeLog::truncate(&path, 3).unwrap();
         let rows = EpisodeLog::read(&path).unwrap();
-        assert_eq!(rows.iter().map(|r| r.episode).collect::<Vec<_>>(), vec![0, 1, 2]);
+        assert_eq!(
+            rows.iter().map(|r| r.episode).collect::<Vec<_>>(),
+            vec![0, 1, 2]
+        );
     }
 }

@@ -39,10 +39,17 @@ pub fn markdown_table(results: &[LapResult]) -> String {
         let cells: Vec<String> = agents
             .iter()
             .map(|agent| {
-                match results.iter().find(|r| &r.agent == agent && &r.track == track) {
+                match results
+                    .iter()
+                    .find(|r| &r.agent == agent && &r.track == track)
+                {
                     None => "–".to_owned(),
                     Some(r) => match r.lap_time_s {
-                        Some(t) => format!("{}{}", format_lap_time(t), if r.wall_contacts > 0 { "*" } else { "" }),
+                        Some(t) => format!(
+                            "{}{}",
+                            format_lap_time(t),
+                            if r.wall_contacts > 0 { "*" } else { "" }
+                        ),
                         None => format!("DNF ({})", r.dnf_reason.as_deref().unwrap_or("unknown")),
                     },
                 }
@@ -113,7 +120,10 @@ mod tests {
     #[test]
     fn csv_round_trips() {
         let dir = tempfile::tempdir().unwrap();
-        let rows = vec![result("NEAT", "alpine-1", Some(255.5), 0), result("DDPG", "forza", None, 2)];
+        let rows = vec![
+            result("NEAT", "alpine-1", Some(255.5), 0),
+            result("DDPG", "forza", None, 2),
+        ];
         write(dir.path(), &rows).unwrap();
         let back: Vec<LapResult> = csv::Reader::from_path(dir.path().join("laptimes.csv"))
             .unwrap()

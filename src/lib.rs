@@ -3,9 +3,25 @@
 //! - [`episode_log`]: `episodes.csv`, one flushed row per training episode.
 //! - [`laptimes`]: the lap-time table (thesis Table 5) as Markdown and CSV.
 //! - [`plot`]: learning curves as PNG (thesis Figures 16, 18, 22, 23).
+//! - [`run`]: one experiment end to end (the examples and `erl-racing train`).
+//! - [`train`]: NEAT and DDPG training runs on the racing task.
+//! - [`run_dir`]: a run's directory: config, manifest, log, checkpoints, results.
+//! - [`evaluate`]: the thesis's evaluation lap on each track.
+//! - [`policy`]: what drives the car (a genome's network, an actor, a closure).
+//! - [`racing_task`]: the racing environment as the learners' environment trait.
+//! - [`progress`]: the progress bar.
+//! - [`drive`]: the reference bot's races (`erl-racing drive`).
 //! - [`atomic`]: writes that must not be lost.
 
 pub mod atomic;
+pub mod drive;
 pub mod episode_log;
+pub mod evaluate;
 pub mod laptimes;
 pub mod plot;
+pub mod policy;
+pub mod progress;
+pub mod racing_task;
+pub mod run;
+pub mod run_dir;
+pub mod train;

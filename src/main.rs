@@ -1,1 +1,195 @@
-fn main() {}
+//! The `erl-racing` command line: a thin layer over the workspace's libraries.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use scr_sim::server::{Server, ServerOptions};
+use scr_sim::track::{Track, import_file};
+use scr_sim::world::{SimConfig, Start};
+
+use erl_racing::drive::bot_race;
+use erl_racing::laptimes::format_lap_time;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "erl-racing",
+    version,
+    about = "Train and race autonomous drivers (NEAT, DDPG, ERL) on TORCS/SCR or the embedded simulator"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Race the built-in reference bot on the embedded simulator and print its lap times.
+    Drive {
+        /// Drive the built-in bot (the reference driver; the only driver `drive` has today).
+        #[arg(long, required = true)]
+        bot: bool,
+        /// Built-in track name (e-track-2, e-track-5, alpine-1, forza) or a TORCS track XML
+        /// file; repeat for several. Default: every built-in track.
+        #[arg(long = "track")]
+        tracks: Vec<String>,
+        /// Laps per race, from the grid.
+        #[arg(long, default_value_t = 2)]
+        laps: u32,
+    },
+    /// Run an SCR-compatible UDP server on 127.0.0.1 that any SCR client can race on.
+    Serve {
+        /// Built-in track name or TORCS track XML file.
+        #[arg(long, default_value = "e-track-2")]
+        track: String,
+        /// First UDP port; client k gets port + k (scr_server's base port is 3001).
+        #[arg(long, default_value_t = scr_proto::DEFAULT_PORT)]
+        port: u16,
+        /// Number of clients, on consecutive ports.
+        #[arg(long, default_value_t = 1)]
+        clients: usize,
+        /// How long a tick waits for the client's action, in ms, before reusing the last
+        /// one (scr_server: 10 ms).
+        #[arg(long, default_value_t = 10)]
+        timeout_ms: u64,
+        /// Pace ticks to the wall clock (default: step as soon as the action arrives).
+        #[arg(long)]
+        real_time: bool,
+        /// Race length in laps (the server sends ***shutdown*** after it); default endless.
+        #[arg(long)]
+        laps: Option<u32>,
+        /// Start at a seeded random position instead of the grid.
+        #[arg(long)]
+        random_start_seed: Option<u64>,
+        /// Print what scr_server prints (waiting, timeouts, laps).
+        #[arg(long, short)]
+        verbose: bool,
+    },
+    /// Import a TORCS track XML file into the simulator's track format (JSON on stdout).
+    ImportTrack {
+        /// Path to `<category>/<name>/<name>.xml` from TORCS's data.
+        xml: PathBuf,
+    },
+}
+
+fn load_track(name: &str) -> Result<Track> {
+    if name.ends_with(".xml") {
+        Track::from_torcs_xml(name).with_context(|| format!("cannot import TORCS track {name}"))
+    } else {
+        Track::builtin(name).with_context(|| {
+            format!(
+                "unknown track {name:?}; built-in tracks: {}",
+                Track::builtin_names().join(", ")
+            )
+        })
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Drive {
+            bot: _,
+            tracks,
+            laps,
+        } => {
+            if laps == 0 {
+                bail!("--laps must be at least 1");
+            }
+            let tracks = if tracks.is_empty() {
+                Track::builtin_names()
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect()
+            } else {
+                tracks
+            };
+            println!("| track | laps | best | wall contacts | off track (s) | note |");
+            println!("| --- | --- | --- | --- | --- | --- |");
+            for name in tracks {
+                let report = bot_race(&load_track(&name)?, laps);
+                let times: Vec<String> = report
+                    .lap_times
+                    .iter()
+                    .map(|&t| format_lap_time(t))
+                    .collect();
+                let best = report.lap_times.iter().copied().reduce(f64::min);
+                println!(
+                    "| {} | {} | {} | {} | {:.1} | {} |",
+                    report.track,
+                    if times.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        times.join(", ")
+                    },
+                    best.map_or("–".to_owned(), format_lap_time),
+                    report.wall_contacts,
+                    report.off_track_s,
+                    report.stopped.as_deref().unwrap_or(""),
+                );
+            }
+            Ok(())
+        }
+        Command::Serve {
+            track,
+            port,
+            clients,
+            timeout_ms,
+            real_time,
+            laps,
+            random_start_seed,
+            verbose,
+        } => {
+            let track = load_track(&track)?;
+            let start = random_start_seed.map_or(Start::Grid, |seed| Start::Random { seed });
+            let options = ServerOptions {
+                clients,
+                timeout: Duration::from_millis(timeout_ms),
+                real_time,
+                sim: SimConfig {
+                    start,
+                    laps,
+                    ..SimConfig::default()
+                },
+                verbose,
+                ..ServerOptions::default()
+            };
+            let name = track.name().to_owned();
+            let server =
+                Server::bind(track, port, options).context("cannot start the SCR server")?;
+            eprintln!(
+                "serving {name} on 127.0.0.1 ports {:?}; Ctrl-C to stop",
+                server.ports()
+            );
+            let sessions = server.run().context("the SCR server stopped")?;
+            eprintln!("{} session(s) ended", sessions.len());
+            Ok(())
+        }
+        Command::ImportTrack { xml } => {
+            let mut data =
+                import_file(&xml).with_context(|| format!("cannot import {}", xml.display()))?;
+            data.source = format!("TORCS track file {}", xml.display());
+            let json = data.to_json();
+            let track = Track::from_data(data).context("imported, but the track does not build")?;
+            eprintln!(
+                "{}: {:.1} m long, {} m wide",
+                track.name(),
+                track.length(),
+                track.width()
+            );
+            println!("{json}");
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("erl-racing: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -38,7 +38,12 @@ pub fn rolling_mean(values: &[f64], window: usize) -> Vec<f64> {
 /// Maximum over a trailing window of up to `window` values, one per input value.
 pub fn rolling_max(values: &[f64], window: usize) -> Vec<f64> {
     (0..values.len())
-        .map(|i| values[i.saturating_sub(window - 1)..=i].iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        .map(|i| {
+            values[i.saturating_sub(window - 1)..=i]
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
         .collect()
 }
 
@@ -52,8 +57,17 @@ const PALETTE: [RGBColor; 5] = [
 
 /// Draws the curves on one chart: faint raw rewards, the rolling mean (solid) and the
 /// rolling maximum (dashed-looking thin line) per learner, and the marks.
-pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<(), Box<dyn std::error::Error>> {
-    let episodes = curves.iter().map(|c| c.rewards.len()).max().unwrap_or(0).max(1);
+pub fn learning_curves(
+    path: &Path,
+    title: &str,
+    curves: &[Curve],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let episodes = curves
+        .iter()
+        .map(|c| c.rewards.len())
+        .max()
+        .unwrap_or(0)
+        .max(1);
     let (lo, hi) = curves
         .iter()
         .flat_map(|c| c.rewards.iter().copied())
@@ -67,7 +81,11 @@ pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<(),
         .x_label_area_size(45)
         .y_label_area_size(80)
         .build_cartesian_2d(0..episodes, lo..hi * 1.05)?;
-    chart.configure_mesh().x_desc("episode").y_desc("reward per episode").draw()?;
+    chart
+        .configure_mesh()
+        .x_desc("episode")
+        .y_desc("reward per episode")
+        .draw()?;
     for (i, curve) in curves.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let raw = curve.rewards.iter().copied().enumerate();
@@ -76,18 +94,31 @@ pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<(),
         chart
             .draw_series(LineSeries::new(mean, color.stroke_width(3)))?
             .label(format!("{} (mean of {WINDOW})", curve.label))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
+            });
         let max = rolling_max(&curve.rewards, WINDOW).into_iter().enumerate();
         chart
             .draw_series(LineSeries::new(max, color.mix(0.7).stroke_width(1)))?
             .label(format!("{} (max of {WINDOW})", curve.label))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.mix(0.7)));
         for (episode, text) in &curve.marks {
-            chart.draw_series(LineSeries::new([(*episode, lo), (*episode, hi)], BLACK.mix(0.5)))?;
-            chart.draw_series(std::iter::once(Text::new(text.clone(), (*episode, hi), ("sans-serif", 16))))?;
+            chart.draw_series(LineSeries::new(
+                [(*episode, lo), (*episode, hi)],
+                BLACK.mix(0.5),
+            ))?;
+            chart.draw_series(std::iter::once(Text::new(
+                text.clone(),
+                (*episode, hi),
+                ("sans-serif", 16),
+            )))?;
         }
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
     root.present()?;
     Ok(())
 }

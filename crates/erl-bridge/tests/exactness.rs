@@ -11,6 +11,7 @@ use neat_core::config::GenomeConfig;
 use neat_core::{
     Activation, Aggregation, Config, ConnectionGene, FeedForwardNetwork, Genome, NodeGene, NodeKey,
 };
+use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -300,19 +301,18 @@ fn check_genome(seed: u64, absent: AbsentConnections) {
     }
 }
 
-/// Seeds per property: each draws its own random genome and inputs.
-const CASES: u64 = 96;
+// proptest draws the seed from which each case builds its random genome and inputs;
+// a failing seed is reported (and saved under proptest-regressions/) for replay.
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
 
-#[test]
-fn converted_genomes_match_neat_core() {
-    for seed in 0..CASES {
+    #[test]
+    fn converted_genomes_match_neat_core(seed in any::<u64>()) {
         check_genome(seed, AbsentConnections::Frozen);
     }
-}
 
-#[test]
-fn trainable_absent_connections_round_trip() {
-    for seed in 1000..1000 + CASES {
+    #[test]
+    fn trainable_absent_connections_round_trip(seed in any::<u64>()) {
         check_genome(seed, AbsentConnections::Trainable);
     }
 }

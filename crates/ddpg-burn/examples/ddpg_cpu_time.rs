@@ -1,6 +1,6 @@
 //! Per-call CPU time (not wall time) of acting and updating, read from
 //! `/proc/thread-self/schedstat`, so figures stay meaningful on a shared, loaded machine.
-//! Linux only. `cargo run -p ddpg-burn --release --example cpu_time [--features ndarray]`
+//! Linux only. `cargo run -p ddpg-burn --release --example ddpg_cpu_time [--features ndarray]`
 
 use std::hint::black_box;
 

@@ -1,0 +1,75 @@
+//! The thesis's evaluation (§4.1): one no-reset lap from the grid per track.
+
+use scr_env::{EnvConfig, RacingEnv, SimLink, Starts};
+use scr_sim::track::Track;
+use scr_sim::world::SimConfig;
+
+use crate::laptimes::LapResult;
+use crate::policy::Policy;
+
+/// The tracks of the thesis's Table 5, training track first.
+pub const THESIS_TRACKS: [&str; 4] = ["e-track-2", "e-track-5", "alpine-1", "forza"];
+
+/// Drives `policy` for one lap from the grid of `track` on the embedded simulator.
+pub fn evaluation_lap(
+    agent: &str,
+    track: &Track,
+    policy: &mut dyn Policy,
+) -> Result<LapResult, scr_env::EnvError> {
+    let link = SimLink::new(track.clone(), SimConfig::default(), Starts::Configured);
+    let mut env = RacingEnv::new(link, EnvConfig::evaluation_lap())?;
+    let mut obs = env.reset(0)?;
+    let stats = loop {
+        let step = env.step(policy.act(&obs))?;
+        if let Some(stats) = step.info.episode {
+            break stats;
+        }
+        obs = step.observation;
+    };
+    let lap_time_s = stats.lap_times.first().copied();
+    Ok(LapResult {
+        agent: agent.to_owned(),
+        track: track.name().to_owned(),
+        lap_time_s,
+        wall_contacts: stats.wall_contacts,
+        off_track_s: stats.off_track_s,
+        dnf_reason: match (lap_time_s, stats.end_reason) {
+            (Some(_), _) => None,
+            (None, Some(reason)) => Some(reason.to_string()),
+            (None, None) => Some("unknown".to_owned()),
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_car_that_only_brakes_does_not_finish_and_says_why() {
+        let track = Track::builtin("e-track-5").unwrap();
+        let mut parked = |_: &[f32]| [0.0_f32, -1.0_f32];
+        let result = evaluation_lap("parked", &track, &mut parked).unwrap();
+        assert_eq!(result.lap_time_s, None);
+        assert!(result.dnf_reason.is_some());
+    }
+
+    #[test]
+    fn a_hand_written_controller_laps_the_oval() {
+        let track = Track::builtin("e-track-5").unwrap();
+        // obs: [angle/π, 7 range finders/200 m, trackPos, speedX/300, …]: follow the axis,
+        // faster when the road ahead is free (scr-env's hand_driver rule).
+        let mut driver = |obs: &[f32]| {
+            let target = 60.0 + 190.0 * obs[4];
+            [
+                obs[0] * 10.0 - obs[8] * 0.3,
+                ((target - obs[9] * 300.0) / 20.0).clamp(-1.0, 1.0),
+            ]
+        };
+        let result = evaluation_lap("hand", &track, &mut driver).unwrap();
+        let lap = result.lap_time_s.expect("the controller finishes a lap");
+        // Slower than the bot (31.6 s), faster than a crawl; no wall touched.
+        assert!(lap > 31.4 && lap < 120.0, "lap {lap}");
+        assert_eq!(result.wall_contacts, 0);
+    }
+}

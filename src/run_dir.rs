@@ -1,0 +1,290 @@
+//! A run directory: everything one training run writes, so a person can open it and a
+//! resumed run can pick it up.
+//!
+//! ```text
+//! runs/<name>/
+//!   config.toml      the resolved experiment configuration
+//!   manifest.toml    seed, git revision, start/end time, machine
+//!   episodes.csv     one row per episode, flushed as written
+//!   checkpoint.*     the learner's state, written atomically
+//!   best.*           the best genome / actor so far
+//!   laptimes.md/.csv the evaluation
+//! ```
+
+use std::path::{Path, PathBuf};
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use serde::{Deserialize, Serialize};
+
+use crate::atomic::write_atomic;
+use crate::episode_log::{EpisodeLog, EpisodeLogError};
+
+/// Errors of the run directory, naming the file.
+#[derive(Debug, thiserror::Error)]
+pub enum RunDirError {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
+    /// A TOML file could not be read.
+    #[error("{path}: {message}")]
+    Toml {
+        /// The file.
+        path: PathBuf,
+        /// What was wrong.
+        message: String,
+    },
+    /// The episode log failed.
+    #[error(transparent)]
+    Log(#[from] EpisodeLogError),
+    /// The directory holds a run already and `--resume` was not given.
+    #[error("{0} already holds a run; pass --resume to continue it or choose another --out")]
+    Exists(PathBuf),
+    /// `--resume` was given but there is nothing to resume.
+    #[error("{0} holds no run to resume (no manifest.toml)")]
+    NothingToResume(PathBuf),
+}
+
+/// Who ran what, where and when.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The experiment, e.g. `neat`, `ddpg`, `erl`.
+    pub algorithm: String,
+    /// The master seed.
+    pub seed: u64,
+    /// `git rev-parse HEAD` of the source tree, or `unknown`.
+    pub git_revision: String,
+    /// Start of the first session, UTC.
+    pub started: String,
+    /// End of the last session, UTC, once it has ended.
+    pub finished: Option<String>,
+    /// Sessions (1 + number of resumes).
+    pub sessions: u32,
+    /// Host name and core count.
+    pub machine: String,
+    /// The command line of the first session.
+    pub command: String,
+}
+
+/// An open run directory.
+#[derive(Debug)]
+pub struct RunDir {
+    path: PathBuf,
+    manifest: Manifest,
+}
+
+impl RunDir {
+    /// Creates the run directory `path` (it must not hold a run unless `resume`), writes the
+    /// resolved `config` and the manifest. On resume, the stored config is kept and returned
+    /// unchanged so the run continues as it started.
+    pub fn open<C: Serialize + for<'de> Deserialize<'de>>(
+        path: impl Into<PathBuf>,
+        algorithm: &str,
+        seed: u64,
+        config: C,
+        resume: bool,
+    ) -> Result<(Self, C), RunDirError> {
+        let path = path.into();
+        let manifest_path = path.join("manifest.toml");
+        let config_path = path.join("config.toml");
+        if resume {
+            if !manifest_path.exists() {
+                return Err(RunDirError::NothingToResume(path));
+            }
+            let mut manifest: Manifest = read_toml(&manifest_path)?;
+            manifest.sessions += 1;
+            manifest.finished = None;
+            let config: C = read_toml(&config_path)?;
+            let dir = Self { path, manifest };
+            dir.write_manifest()?;
+            return Ok((dir, config));
+        }
+        if manifest_path.exists() {
+            return Err(RunDirError::Exists(path));
+        }
+        std::fs::create_dir_all(&path).map_err(|source| RunDirError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        let manifest = Manifest {
+            algorithm: algorithm.to_owned(),
+            seed,
+            git_revision: git_revision(),
+            started: utc_now(),
+            finished: None,
+            sessions: 1,
+            machine: machine(),
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+        };
+        write_toml(&config_path, &config)?;
+        let dir = Self { path, manifest };
+        dir.write_manifest()?;
+        Ok((dir, config))
+    }
+
+    /// The directory.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// A file inside the directory.
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.path.join(name)
+    }
+
+    /// The manifest as written.
+    pub fn manifest(&self) -> &Manifest {
+        &self.manifest
+    }
+
+    /// The episode log, opened for appending.
+    pub fn episode_log(&self) -> Result<EpisodeLog, RunDirError> {
+        Ok(EpisodeLog::open(self.file("episodes.csv"))?)
+    }
+
+    /// Records the end of this session in the manifest.
+    pub fn finish(&mut self) -> Result<(), RunDirError> {
+        self.manifest.finished = Some(utc_now());
+        self.write_manifest()
+    }
+
+    fn write_manifest(&self) -> Result<(), RunDirError> {
+        write_toml(&self.path.join("manifest.toml"), &self.manifest)
+    }
+}
+
+fn write_toml<T: Serialize>(path: &Path, value: &T) -> Result<(), RunDirError> {
+    let text = toml::to_string_pretty(value).map_err(|e| RunDirError::Toml {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    write_atomic(path, text.as_bytes()).map_err(|source| RunDirError::Io {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, RunDirError> {
+    let text = std::fs::read_to_string(path).map_err(|source| RunDirError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    toml::from_str(&text).map_err(|e| RunDirError::Toml {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })
+}
+
+fn git_revision() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_owned())
+        .unwrap_or_else(|| "unknown".to_owned())
+}
+
+fn machine() -> String {
+    let host = std::fs::read_to_string("/etc/hostname")
+        .map(|s| s.trim().to_owned())
+        .unwrap_or_else(|_| "unknown".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!(
+        "{host}, {cores} cores, {} {}",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
+/// The current time as `YYYY-MM-DDTHH:MM:SSZ`.
+pub fn utc_now() -> String {
+    let secs = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    format_utc(secs)
+}
+
+/// Unix seconds as `YYYY-MM-DDTHH:MM:SSZ` (proleptic Gregorian, H. Hinnant's civil-from-days).
+pub fn format_utc(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        (rem / 60) % 60,
+        rem % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    struct Cfg {
+        episodes: u32,
+        track: String,
+    }
+
+    #[test]
+    fn utc_formatting_matches_known_dates() {
+        assert_eq!(format_utc(0), "1970-01-01T00:00:00Z");
+        assert_eq!(format_utc(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(format_utc(1_797_206_400 + 3_723), "2026-12-14T01:02:03Z");
+    }
+
+    #[test]
+    fn a_run_is_not_overwritten_and_resume_keeps_its_config() {
+        let tmp = tempfile::tempdir().unwrap();
+        let path = tmp.path().join("run");
+        let cfg = Cfg {
+            episodes: 2500,
+            track: "e-track-2".into(),
+        };
+        let (mut dir, _) = RunDir::open(&path, "neat", 7, cfg.clone(), false).unwrap();
+        dir.finish().unwrap();
+        let again = RunDir::open(&path, "neat", 7, cfg.clone(), false);
+        assert!(matches!(again, Err(RunDirError::Exists(_))));
+        let other = Cfg {
+            episodes: 10,
+            track: "forza".into(),
+        };
+        let (dir, stored) = RunDir::open(&path, "neat", 7, other, true).unwrap();
+        assert_eq!(stored, cfg, "resume continues with the stored config");
+        assert_eq!(dir.manifest().sessions, 2);
+        assert_eq!(dir.manifest().finished, None);
+    }
+
+    #[test]
+    fn resume_without_a_run_names_the_directory() {
+        let tmp = tempfile::tempdir().unwrap();
+        let err = RunDir::open(
+            tmp.path().join("none"),
+            "ddpg",
+            1,
+            Cfg {
+                episodes: 1,
+                track: "x".into(),
+            },
+            true,
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("none"), "{err}");
+    }
+}

@@ -1,0 +1,151 @@
+//! NEAT on the racing task: each genome drives one episode; its return is its fitness
+//! (thesis §3.3, §3.8). Genomes of a generation race in parallel, each on its own
+//! simulator, with results identical to a serial run.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use neat_core::{Config, Genome, Population};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::atomic::write_atomic;
+use crate::episode_log::{EpisodeLog, EpisodeRecord};
+use crate::policy::{NetworkPolicy, Policy};
+use crate::run_dir::RunDir;
+use crate::train::{Experiment, episode_seed, record};
+
+/// A NEAT experiment: the shared setup plus the neat-python INI config, stored verbatim.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NeatExperiment {
+    /// Track, episodes, seed, task.
+    pub experiment: Experiment,
+    /// The neat-python config file's text (the thesis's Appendix A by default).
+    pub neat_ini: String,
+}
+
+impl NeatExperiment {
+    /// The thesis's NEAT run (Appendix A): 2500 episodes = 83 generations of 30.
+    pub fn thesis(seed: u64) -> Self {
+        Self {
+            experiment: Experiment::thesis(seed),
+            neat_ini: neat_core::config::THESIS_NEAT_INI.to_owned(),
+        }
+    }
+}
+
+/// How far a run got: written after every generation's checkpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Progress {
+    episodes_done: u64,
+    wall_clock_s: f64,
+}
+
+const CHECKPOINT: &str = "checkpoint.neat";
+const PROGRESS: &str = "progress.toml";
+
+/// Runs (or resumes) NEAT in `dir`; calls `on_episode` for every logged episode; returns
+/// the best genome found. Writes `best-genome.json` and `best-genome.dot` as it improves.
+pub fn train(
+    dir: &RunDir,
+    exp: &NeatExperiment,
+    mut on_episode: impl FnMut(&EpisodeRecord),
+) -> Result<Genome> {
+    let config = Config::from_str(&exp.neat_ini).context("the NEAT config in config.toml")?;
+    let pop_size = config.neat.pop_size as u64;
+    let generations = exp.experiment.episodes / pop_size.max(1);
+    let (mut population, mut progress) = match std::fs::read_to_string(dir.file(PROGRESS)) {
+        Ok(text) => {
+            let progress: Progress = toml::from_str(&text)
+                .with_context(|| format!("{}", dir.file(PROGRESS).display()))?;
+            EpisodeLog::truncate(&dir.file("episodes.csv"), progress.episodes_done as usize)?;
+            (
+                Population::restore_checkpoint(dir.file(CHECKPOINT))?,
+                progress,
+            )
+        }
+        Err(_) => (
+            Population::new(config.clone(), exp.experiment.seed),
+            Progress {
+                episodes_done: 0,
+                wall_clock_s: 0.0,
+            },
+        ),
+    };
+    let mut log = dir.episode_log()?;
+    let started = Instant::now();
+    let mut best: Option<Genome> = population.best_genome().cloned();
+    while (population.generation() as u64) < generations {
+        let base = progress.episodes_done;
+        let mut finished: Vec<(u64, scr_env::EpisodeStats)> = Vec::new();
+        let mut failure: Option<anyhow::Error> = None;
+        population.run(
+            |genomes, config| {
+                let results: Vec<Result<scr_env::EpisodeStats>> = genomes
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, (_, genome))| race(exp, genome, config, base + i as u64))
+                    .collect();
+                for (i, ((_, genome), result)) in genomes.iter_mut().zip(results).enumerate() {
+                    match result {
+                        Ok(stats) => {
+                            genome.fitness = Some(stats.episode_return);
+                            finished.push((base + i as u64, stats));
+                        }
+                        Err(e) => {
+                            genome.fitness = Some(f64::NEG_INFINITY);
+                            failure.get_or_insert(e);
+                        }
+                    }
+                }
+            },
+            1,
+        )?;
+        if let Some(e) = failure {
+            return Err(e.context("a NEAT episode failed"));
+        }
+        for (episode, stats) in &finished {
+            let row = record(*episode, "neat", stats, started, progress.wall_clock_s);
+            log.append(&row)?;
+            on_episode(&row);
+        }
+        progress.episodes_done = base + finished.len() as u64;
+        if let Some(champion) = population.best_genome()
+            && best.as_ref().is_none_or(|b| champion.fitness > b.fitness)
+        {
+            best = Some(champion.clone());
+            write_atomic(
+                &dir.file("best-genome.json"),
+                serde_json::to_string_pretty(champion)?.as_bytes(),
+            )?;
+            let dot = neat_core::dot::to_dot(champion, &config.genome, &Default::default());
+            write_atomic(&dir.file("best-genome.dot"), dot.as_bytes())?;
+        }
+        population.save_checkpoint(dir.file(CHECKPOINT))?;
+        let now = Progress {
+            wall_clock_s: progress.wall_clock_s + started.elapsed().as_secs_f64(),
+            ..progress
+        };
+        write_atomic(&dir.file(PROGRESS), toml::to_string(&now)?.as_bytes())?;
+    }
+    best.context("no generation was evaluated: --episodes is smaller than the population size")
+}
+
+/// One episode of `genome` with the start position of episode `k`.
+fn race(
+    exp: &NeatExperiment,
+    genome: &Genome,
+    config: &Config,
+    k: u64,
+) -> Result<scr_env::EpisodeStats> {
+    let mut env = exp.experiment.make_env()?;
+    let mut policy = NetworkPolicy::new(genome, config)?;
+    let mut obs = env.reset(episode_seed(exp.experiment.seed, k))?;
+    loop {
+        let step = env.step(policy.act(&obs))?;
+        if let Some(stats) = step.info.episode {
+            return Ok(stats);
+        }
+        obs = step.observation;
+    }
+}
