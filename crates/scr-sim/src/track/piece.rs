@@ -161,8 +161,8 @@ impl Piece {
                 let dy = y - self.start_right[1];
                 dy * self.dir[0] - dx * self.dir[1]
             }
-            PieceKind::Left => self.radius_right - (x - self.center[0]).hypot(y - self.center[1]),
-            PieceKind::Right => (x - self.center[0]).hypot(y - self.center[1]) - self.radius_right,
+            PieceKind::Left => self.radius_right - radius(x - self.center[0], y - self.center[1]),
+            PieceKind::Right => radius(x - self.center[0], y - self.center[1]) - self.radius_right,
         }
     }
 
@@ -183,7 +183,7 @@ impl Piece {
                 // polar angle of the point relative to the piece middle, in (−π, π]
                 let rel = atan2_near_zero(mx * dy - my * dx, mx * dx + my * dy);
                 let a2 = 0.5 * self.arc;
-                let r = dx.hypot(dy);
+                let r = radius(dx, dy);
                 if self.kind == PieceKind::Left {
                     (rel + a2, self.radius_right - r)
                 } else {
@@ -426,4 +426,12 @@ mod tests {
             assert!((got - (r * s).atan2(r * c)).abs() < 1e-13, "{a}: {got}");
         }
     }
+}
+
+/// Distance from a turn's centre. `f64::hypot` guards against overflow that track-sized
+/// coordinates (metres, below 10⁶) cannot reach, and costs a tenth of a tick on twisty
+/// tracks; the plain square root differs from it only in the last bit.
+#[inline]
+fn radius(dx: f64, dy: f64) -> f64 {
+    (dx * dx + dy * dy).sqrt()
 }
