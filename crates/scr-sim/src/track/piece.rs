@@ -336,6 +336,14 @@ impl Banking {
     }
 }
 
+/// Distance from a turn's centre. `f64::hypot` guards against overflow that track-sized
+/// coordinates (metres, below 10⁶) cannot reach, and costs a tenth of a tick on twisty
+/// tracks; the plain square root differs from it only in the last bit.
+#[inline]
+fn radius(dx: f64, dy: f64) -> f64 {
+    (dx * dx + dy * dy).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::{Piece, Side, atan2_near_zero};
@@ -426,12 +434,4 @@ mod tests {
             assert!((got - (r * s).atan2(r * c)).abs() < 1e-13, "{a}: {got}");
         }
     }
-}
-
-/// Distance from a turn's centre. `f64::hypot` guards against overflow that track-sized
-/// coordinates (metres, below 10⁶) cannot reach, and costs a tenth of a tick on twisty
-/// tracks; the plain square root differs from it only in the last bit.
-#[inline]
-fn radius(dx: f64, dy: f64) -> f64 {
-    (dx * dx + dy * dy).sqrt()
 }
