@@ -116,7 +116,7 @@ pub fn train(
             best = Some(champion.clone());
             write_atomic(
                 &dir.file("best-genome.json"),
-                serde_json::to_string_pretty(champion)?.as_bytes(),
+                best_genome_json(champion)?.as_bytes(),
             )?;
             let dot = neat_core::dot::to_dot(champion, &config.genome, &Default::default());
             write_atomic(&dir.file("best-genome.dot"), dot.as_bytes())?;
@@ -129,6 +129,17 @@ pub fn train(
         write_atomic(&dir.file(PROGRESS), toml::to_string(&now)?.as_bytes())?;
     }
     best.context("no generation was evaluated: --episodes is smaller than the population size")
+}
+
+/// The genome as JSON; genes as lists, since JSON object keys cannot be the
+/// `(from, to)` pairs that key a genome's connections.
+fn best_genome_json(genome: &Genome) -> serde_json::Result<String> {
+    serde_json::to_string_pretty(&serde_json::json!({
+        "key": genome.key,
+        "fitness": genome.fitness,
+        "nodes": genome.nodes.values().collect::<Vec<_>>(),
+        "connections": genome.connections.values().collect::<Vec<_>>(),
+    }))
 }
 
 /// One episode of `genome` with the start position of episode `k`.
