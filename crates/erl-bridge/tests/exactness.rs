@@ -308,7 +308,7 @@ fn check_genome(seed: u64, absent: AbsentConnections) {
 fn repeatable() -> ProptestConfig {
     ProptestConfig {
         cases: 96,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5EED_E71),
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x05EE_DE71),
         failure_persistence: None,
         ..ProptestConfig::default()
     }
