@@ -240,10 +240,14 @@ proptest! {
         text.clear();
         b.encode_into(&mut text);
         let server = Action::parse(&text);
+        let exact = Action::parse_strict(&text).unwrap();
         prop_assert_eq!((server.gear, server.meta, server.focus), (gear, meta, f64::from(focus_deg)));
-        for (sent, got) in [(b.accel, server.accel), (b.brake, server.brake), (b.steer, server.steer), (b.clutch, server.clutch)] {
-            let want = f64::from(strict_f32(sent));
-            prop_assert!(close(want, got) || (want.abs() < 1e-37 && got.abs() < 1e-37), "{sent:e} -> {got:e}");
+        // The text carries 6 significant digits; the server reads that text as an
+        // f32, so compare with the f32 of the text's own value (one f32 ulp of slack).
+        for (written, got) in [(exact.accel, server.accel), (exact.brake, server.brake), (exact.steer, server.steer), (exact.clutch, server.clutch)] {
+            let want = f64::from(strict_f32(written));
+            let ulp = f64::from(f32::EPSILON) * want.abs();
+            prop_assert!((want - got).abs() <= ulp || (want.abs() < 1e-37 && got.abs() < 1e-37), "{written:e} -> {got:e}");
         }
     }
 
