@@ -80,6 +80,30 @@ fn bench(c: &mut Criterion) {
                 black_box(out)
             })
         });
+        // The same network with identity activations: the evaluation's own cost, without
+        // libm's `tanh` (which neat-python's formula needs once per node).
+        let mut linear = genome.clone();
+        for n in linear.nodes.values_mut() {
+            n.activation = Activation::Identity;
+        }
+        let mut net = FeedForwardNetwork::create(&linear, &config).unwrap();
+        c.bench_function(&format!("activate_identity/{name}"), |b| {
+            b.iter(|| {
+                net.activate(black_box(&inputs), &mut out).unwrap();
+                black_box(out)
+            })
+        });
+        // libm's tanh alone, as many calls as the network makes (one per node).
+        let nodes = net.evaluation_order().count();
+        let zs: Vec<f64> = (0..nodes).map(|i| (i as f64 * 0.61).sin()).collect();
+        c.bench_function(&format!("tanh_calls/{name}"), |b| {
+            b.iter(|| {
+                black_box(&zs)
+                    .iter()
+                    .map(|&z| Activation::Tanh.apply(z))
+                    .sum::<f64>()
+            })
+        });
     }
 }
 

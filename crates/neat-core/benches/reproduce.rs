@@ -50,7 +50,10 @@ fn bench(c: &mut Criterion) {
                     species.speciate(&config, &next, state.generation);
                     black_box((next, species))
                 },
-                BatchSize::SmallInput,
+                // The copy is made right before each timed generation, as the Python
+                // side's deepcopy (and as in a run, where the population was just
+                // evaluated); batched setup would time populations gone cold in cache.
+                BatchSize::PerIteration,
             )
         });
         // The two halves separately, to see where the time goes.

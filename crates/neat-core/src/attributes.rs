@@ -49,6 +49,7 @@ impl FloatAttributeConfig {
 
     /// One uniform draw `r`: `r < mutate_rate` perturbs by `gauss(0, mutate_power)`,
     /// `r < mutate_rate + replace_rate` re-draws, otherwise the value stays.
+    #[inline]
     pub fn mutate_value(&self, v: f64, rng: &mut NeatRng) -> f64 {
         let r = rng.uniform();
         if r < self.mutate_rate {
@@ -83,6 +84,7 @@ impl BoolAttributeConfig {
 
     /// With probability `p` (the mutate rate plus the matching add rate) the value is
     /// re-drawn 50/50, so it actually flips with probability `p/2`, as neat-python.
+    #[inline]
     pub fn mutate_value(&self, v: bool, rng: &mut NeatRng) -> bool {
         let p = self.mutate_rate
             + if v {
@@ -118,6 +120,7 @@ impl<T: Copy> ChoiceAttributeConfig<T> {
     }
 
     /// With probability `mutate_rate` a uniform choice from the options (maybe the same).
+    #[inline]
     pub fn mutate_value(&self, v: T, rng: &mut NeatRng) -> T {
         if self.mutate_rate > 0.0 && rng.uniform() < self.mutate_rate {
             self.options[rng.below(self.options.len())]

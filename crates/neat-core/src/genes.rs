@@ -63,14 +63,13 @@ impl NodeGene {
 
     /// `c_w · (|Δbias| + |Δresponse| + [activation differs] + [aggregation differs])`.
     pub fn distance(&self, other: &NodeGene, config: &GenomeConfig) -> f64 {
-        let mut d = (self.bias - other.bias).abs() + (self.response - other.response).abs();
-        if self.activation != other.activation {
-            d += 1.0;
-        }
-        if self.aggregation != other.aggregation {
-            d += 1.0;
-        }
-        d * config.compatibility_weight_coefficient
+        node_distance(
+            self.bias - other.bias,
+            self.response - other.response,
+            self.activation != other.activation,
+            self.aggregation != other.aggregation,
+            config.compatibility_weight_coefficient,
+        )
     }
 }
 
@@ -111,12 +110,46 @@ impl ConnectionGene {
 
     /// `c_w · (|Δweight| + [enabled differs])`.
     pub fn distance(&self, other: &ConnectionGene, config: &GenomeConfig) -> f64 {
-        let mut d = (self.weight - other.weight).abs();
-        if self.enabled != other.enabled {
-            d += 1.0;
-        }
-        d * config.compatibility_weight_coefficient
+        connection_distance(
+            self.weight - other.weight,
+            self.enabled != other.enabled,
+            config.compatibility_weight_coefficient,
+        )
     }
+}
+
+/// The node gene distance from attribute differences; the one formula every distance
+/// computation uses, so they agree bit for bit.
+#[inline]
+pub(crate) fn node_distance(
+    d_bias: f64,
+    d_response: f64,
+    activation_differs: bool,
+    aggregation_differs: bool,
+    weight_coefficient: f64,
+) -> f64 {
+    let mut d = d_bias.abs() + d_response.abs();
+    if activation_differs {
+        d += 1.0;
+    }
+    if aggregation_differs {
+        d += 1.0;
+    }
+    d * weight_coefficient
+}
+
+/// The connection gene distance from attribute differences (see [`node_distance`]).
+#[inline]
+pub(crate) fn connection_distance(
+    d_weight: f64,
+    enabled_differs: bool,
+    weight_coefficient: f64,
+) -> f64 {
+    let mut d = d_weight.abs();
+    if enabled_differs {
+        d += 1.0;
+    }
+    d * weight_coefficient
 }
 
 #[inline]

@@ -2,12 +2,11 @@
 //! config (`initial_connection`), crossover, structural and attribute mutation, and the
 //! compatibility distance used for speciation.
 
-use std::collections::{BTreeMap, BTreeSet};
-
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::config::{GenomeConfig, InitialConnection};
+use crate::gene_map::GeneMap;
 use crate::genes::{ConnectionGene, ConnectionKey, NodeGene, NodeKey};
 use crate::rng::NeatRng;
 
@@ -49,12 +48,14 @@ impl NodeIndexer {
 /// connection genes, and the fitness set by the evaluation (`None` until then).
 ///
 /// Maps are ordered by key, so every iteration (and hence every random draw over
-/// them) is deterministic.
+/// them) is deterministic. They are [`GeneMap`]s (key-sorted vectors with the
+/// `BTreeMap` methods): cloning, walking and merging them is what reproduction and
+/// speciation spend their time on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Genome {
     pub key: GenomeKey,
-    pub nodes: BTreeMap<NodeKey, NodeGene>,
-    pub connections: BTreeMap<ConnectionKey, ConnectionGene>,
+    pub nodes: GeneMap<NodeKey, NodeGene>,
+    pub connections: GeneMap<ConnectionKey, ConnectionGene>,
     pub fitness: Option<f64>,
 }
 
@@ -103,8 +104,8 @@ impl Genome {
     pub fn empty(key: GenomeKey) -> Self {
         Self {
             key,
-            nodes: BTreeMap::new(),
-            connections: BTreeMap::new(),
+            nodes: GeneMap::new(),
+            connections: GeneMap::new(),
             fitness: None,
         }
     }
@@ -207,8 +208,8 @@ impl Genome {
         } else {
             (genome2, genome1)
         };
-        // Clone the fitter parent's maps (cheaper than rebuilding them), then cross the
-        // homologous genes in place, walking both key-sorted maps together.
+        // Copy the fitter parent's genes (one sorted vector each), then cross the
+        // homologous genes in place, walking both key-sorted vectors together.
         let mut child = Genome {
             key,
             nodes: p1.nodes.clone(),
@@ -295,7 +296,7 @@ impl Genome {
             return None;
         }
         let idx = rng.below(self.connections.len());
-        let split_key = *self.connections.keys().nth(idx).expect("index in range");
+        let (&split_key, _) = self.connections.get_index(idx).expect("index in range");
         let new_key = indexer.next_key();
         self.nodes
             .insert(new_key, NodeGene::new_random(new_key, config, rng));
@@ -339,14 +340,13 @@ impl Genome {
             return None;
         }
         let n_nodes = self.nodes.len();
-        let out_node = *self
+        let (&out_node, _) = self
             .nodes
-            .keys()
-            .nth(rng.below(n_nodes))
+            .get_index(rng.below(n_nodes))
             .expect("index in range");
         let j = rng.below(n_nodes + config.num_inputs);
         let in_node = if j < n_nodes {
-            *self.nodes.keys().nth(j).expect("index in range")
+            *self.nodes.get_index(j).expect("index in range").0
         } else {
             -((j - n_nodes) as NodeKey) - 1
         };
@@ -392,7 +392,7 @@ impl Genome {
             return None;
         }
         let idx = rng.below(self.connections.len());
-        let key = *self.connections.keys().nth(idx).expect("index in range");
+        let (&key, _) = self.connections.get_index(idx).expect("index in range");
         self.connections.remove(&key);
         Some(key)
     }
@@ -403,7 +403,8 @@ impl Genome {
         if i == o {
             return true;
         }
-        let mut visited = BTreeSet::from([o]);
+        // Genomes are small: a vector beats a set here.
+        let mut visited = vec![o];
         let mut stack = vec![o];
         while let Some(n) = stack.pop() {
             for (&(_, next), _) in self
@@ -413,7 +414,8 @@ impl Genome {
                 if next == i {
                     return true;
                 }
-                if visited.insert(next) {
+                if !visited.contains(&next) {
+                    visited.push(next);
                     stack.push(next);
                 }
             }
@@ -446,42 +448,9 @@ impl Genome {
 
     /// [`Genome::distance`] if it is `< bound`, else `None`, stopping as soon as the
     /// partial sum shows it cannot be (exact: a returned value equals `distance`).
-    /// Speciation only needs distances below the threshold and the best so far.
+    /// Speciation only needs distances below the threshold or the best so far.
     pub fn distance_below(&self, other: &Genome, config: &GenomeConfig, bound: f64) -> Option<f64> {
-        let cd = config.compatibility_disjoint_coefficient;
-        if cd < 0.0 || config.compatibility_weight_coefficient < 0.0 || !bound.is_finite() {
-            let d = self.distance(other, config);
-            return (d < bound).then_some(d);
-        }
-        // Partial sums only grow; a small slack keeps rounding from pruning a winner.
-        let slack = |limit: f64| limit + limit.abs() * 1e-9 + f64::MIN_POSITIVE;
-        let mut node_distance = 0.0;
-        if !self.nodes.is_empty() || !other.nodes.is_empty() {
-            let max = self.nodes.len().max(other.nodes.len()) as f64;
-            let (h, d) = merge_join_bounded(
-                &self.nodes,
-                &other.nodes,
-                |a, b| a.distance(b, config),
-                cd,
-                slack(bound * max),
-            )?;
-            node_distance = (h + cd * d as f64) / max;
-        }
-        let mut connection_distance = 0.0;
-        if !self.connections.is_empty() || !other.connections.is_empty() {
-            let max = self.connections.len().max(other.connections.len()) as f64;
-            let limit = slack((bound - node_distance) * max);
-            let (h, d) = merge_join_bounded(
-                &self.connections,
-                &other.connections,
-                |a, b| a.distance(b, config),
-                cd,
-                limit,
-            )?;
-            connection_distance = (h + cd * d as f64) / max;
-        }
-        let total = node_distance + connection_distance;
-        (total < bound).then_some(total)
+        crate::distance::distance_below(self, other, config, bound)
     }
 
     /// `(number of node genes, number of enabled connections)`, as neat-python's `size`.
@@ -586,61 +555,23 @@ fn check_bounds(
 /// Replaces every gene of `mine` whose key `theirs` also has by `cross(mine, theirs)`,
 /// in key order (the order of the random draws).
 fn cross_homologous<K: Ord, V>(
-    mine: &mut BTreeMap<K, V>,
-    theirs: &BTreeMap<K, V>,
+    mine: &mut GeneMap<K, V>,
+    theirs: &GeneMap<K, V>,
     cross: impl Fn(&V, &V, &mut NeatRng) -> V,
     rng: &mut NeatRng,
 ) {
-    let mut other = theirs.iter().peekable();
+    let mut theirs = theirs.as_slice();
     for (k, v) in mine.iter_mut() {
-        while other.next_if(|(ko, _)| *ko < k).is_some() {}
-        if let Some((_, vo)) = other.next_if(|(ko, _)| *ko == k) {
+        while let [(ko, _), rest @ ..] = theirs
+            && ko < k
+        {
+            theirs = rest;
+        }
+        if let [(ko, vo), rest @ ..] = theirs
+            && ko == k
+        {
             *v = cross(v, vo, rng);
-        }
-    }
-}
-
-/// [`merge_join`] that gives up (`None`) once `sum + cd · disjoint > limit`.
-fn merge_join_bounded<K: Ord, V>(
-    a: &BTreeMap<K, V>,
-    b: &BTreeMap<K, V>,
-    f: impl Fn(&V, &V) -> f64,
-    cd: f64,
-    limit: f64,
-) -> Option<(f64, usize)> {
-    let mut ia = a.iter().peekable();
-    let mut ib = b.iter().peekable();
-    let mut sum = 0.0;
-    let mut disjoint = 0usize;
-    loop {
-        match (ia.peek(), ib.peek()) {
-            (Some((ka, va)), Some((kb, vb))) => match ka.cmp(kb) {
-                std::cmp::Ordering::Less => {
-                    disjoint += 1;
-                    ia.next();
-                }
-                std::cmp::Ordering::Greater => {
-                    disjoint += 1;
-                    ib.next();
-                }
-                std::cmp::Ordering::Equal => {
-                    sum += f(va, vb);
-                    ia.next();
-                    ib.next();
-                }
-            },
-            (Some(_), None) => {
-                disjoint += 1;
-                ia.next();
-            }
-            (None, Some(_)) => {
-                disjoint += 1;
-                ib.next();
-            }
-            (None, None) => return Some((sum, disjoint)),
-        }
-        if sum + cd * disjoint as f64 > limit {
-            return None;
+            theirs = rest;
         }
     }
 }
@@ -648,8 +579,8 @@ fn merge_join_bounded<K: Ord, V>(
 /// Walks two key-sorted maps together: the sum of `f` over shared keys and the number
 /// of keys present in only one map.
 fn merge_join<K: Ord, V>(
-    a: &BTreeMap<K, V>,
-    b: &BTreeMap<K, V>,
+    a: &GeneMap<K, V>,
+    b: &GeneMap<K, V>,
     f: impl Fn(&V, &V) -> f64,
 ) -> (f64, usize) {
     let mut ia = a.iter().peekable();

@@ -38,8 +38,12 @@ pub mod attributes;
 pub mod checkpoint;
 /// The configuration, read from neat-python INI files.
 pub mod config;
+/// The compatibility distance with pruning (speciation's inner loop).
+pub mod distance;
 /// Graphviz DOT export.
 pub mod dot;
+/// Key-sorted vector maps holding a genome's genes.
+pub mod gene_map;
 /// Node and connection genes.
 pub mod genes;
 /// Genomes: creation, crossover, mutation, distance.
@@ -70,6 +74,7 @@ pub mod statistics;
 pub use activations::Activation;
 pub use aggregations::Aggregation;
 pub use config::{Config, ConfigError};
+pub use gene_map::GeneMap;
 pub use genes::{ConnectionGene, ConnectionKey, NodeGene, NodeKey};
 pub use genome::{Genome, GenomeKey};
 pub use graphs::{creates_cycle, feed_forward_layers, required_for_output};

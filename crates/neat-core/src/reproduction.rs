@@ -2,6 +2,7 @@
 //! spawn allocation, elitism, survival threshold, crossover and mutation.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use serde::{Deserialize, Serialize};
 
@@ -71,7 +72,7 @@ impl Reproduction {
         reporters: &mut [Box<dyn Reporter>],
     ) -> Vec<(GenomeKey, Genome)> {
         let pop_size = config.neat.pop_size;
-        let fitness_of: HashMap<GenomeKey, f64> = population
+        let fitness_of: HashMap<GenomeKey, f64, KeyHash> = population
             .iter()
             .map(|(k, g)| {
                 (
@@ -80,7 +81,7 @@ impl Reproduction {
                 )
             })
             .collect();
-        let mut by_key: HashMap<GenomeKey, Genome> = population.into_iter().collect();
+        let mut by_key: HashMap<GenomeKey, Genome, KeyHash> = population.into_iter().collect();
 
         let mut remaining = Vec::new();
         let mut all_fitnesses = Vec::new();
@@ -136,6 +137,9 @@ impl Reproduction {
         let spawn_amounts = compute_spawn(&adjusted, &previous_sizes, pop_size, min_size);
 
         let mut new_population = Vec::with_capacity(pop_size);
+        // Elites are moved, not cloned, once every species has picked its parents:
+        // (position in `new_population`, genome key).
+        let mut elite_slots = Vec::new();
         for (sid, spawn) in remaining.iter().zip(spawn_amounts) {
             let mut spawn = spawn.max(rc.elitism);
             let s = species_set.species.get_mut(sid).expect("remaining species");
@@ -147,8 +151,8 @@ impl Reproduction {
             // solved 189/200 seeds here instead of 194/200, see BENCHMARKS.md.)
             old.sort_by(|a, b| b.1.total_cmp(&a.1));
             for &(k, _) in old.iter().take(rc.elitism) {
-                let g = by_key[&k].clone();
-                new_population.push((k, g));
+                elite_slots.push((new_population.len(), k));
+                new_population.push((k, Genome::empty(k)));
                 spawn = spawn.saturating_sub(1);
             }
             if spawn == 0 {
@@ -165,8 +169,34 @@ impl Reproduction {
                 new_population.push((key, child));
             }
         }
-        by_key.clear();
+        for (slot, k) in elite_slots {
+            new_population[slot].1 = by_key.remove(&k).expect("elites are members");
+        }
         new_population
+    }
+}
+
+/// Hashing for genome keys, which are distinct counters: one multiply (Fibonacci
+/// hashing) instead of SipHash. Only used for lookups, never iterated, so it cannot
+/// affect results.
+type KeyHash = BuildHasherDefault<KeyHasher>;
+
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(b)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        }
+    }
+
+    fn write_u64(&mut self, k: u64) {
+        self.0 = (self.0 ^ k).wrapping_mul(0x9E37_79B9_7F4A_7C15);
     }
 }
 

@@ -2,6 +2,7 @@
 //! are removed, except the `species_elitism` best (neat-python's `DefaultStagnation`).
 
 use std::collections::HashMap;
+use std::hash::BuildHasher;
 
 use crate::config::Config;
 use crate::genome::GenomeKey;
@@ -11,10 +12,10 @@ use crate::species::{SpeciesKey, SpeciesSet};
 /// ascending order of species fitness (stable), the order reproduction uses.
 ///
 /// `fitness_of` gives each member's fitness.
-pub fn update(
+pub fn update<S: BuildHasher>(
     config: &Config,
     species_set: &mut SpeciesSet,
-    fitness_of: &HashMap<GenomeKey, f64>,
+    fitness_of: &HashMap<GenomeKey, f64, S>,
     generation: usize,
 ) -> Vec<(SpeciesKey, bool)> {
     let sc = &config.stagnation;

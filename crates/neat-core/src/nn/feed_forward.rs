@@ -40,6 +40,14 @@ struct NodeEval {
     aggregation: Aggregation,
 }
 
+/// One incoming link of a node: the source's value slot and the weight, side by side so
+/// the inner loop reads one contiguous array.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Link {
+    source: u32,
+    weight: f64,
+}
+
 /// A compiled feed-forward network.
 ///
 /// Only nodes that feed an output are evaluated, in the layers of
@@ -50,8 +58,7 @@ pub struct FeedForwardNetwork {
     num_inputs: usize,
     output_slots: Vec<u32>,
     evals: Vec<NodeEval>,
-    link_sources: Vec<u32>,
-    link_weights: Vec<f64>,
+    links: Vec<Link>,
     values: Vec<f64>,
     slot_keys: Vec<NodeKey>,
 }
@@ -170,24 +177,25 @@ impl FeedForwardNetwork {
         }
 
         let mut evals = Vec::with_capacity(order.len());
-        let mut link_sources = Vec::with_capacity(edges.len());
-        let mut link_weights = Vec::with_capacity(edges.len());
+        let mut links = Vec::with_capacity(edges.len());
         for &i in &order {
             let node = &genome.nodes[&node_keys[i]];
-            let start = link_sources.len() as u32;
+            let start = links.len() as u32;
             for &(src, w) in incoming(i) {
                 let slot = if src < 0 {
                     (-src - 1) as u32
                 } else {
                     slot_of_node[src as usize]
                 };
-                link_sources.push(slot);
-                link_weights.push(w);
+                links.push(Link {
+                    source: slot,
+                    weight: w,
+                });
             }
             evals.push(NodeEval {
                 slot: slot_of_node[i],
                 links_start: start,
-                links_end: link_sources.len() as u32,
+                links_end: links.len() as u32,
                 bias: node.bias,
                 response: node.response,
                 activation: node.activation,
@@ -199,8 +207,7 @@ impl FeedForwardNetwork {
             num_inputs: n_in,
             output_slots,
             evals,
-            link_sources,
-            link_weights,
+            links,
             values: vec![0.0; slot_keys.len()],
             slot_keys,
         })
@@ -225,24 +232,19 @@ impl FeedForwardNetwork {
         }
         self.values[..self.num_inputs].copy_from_slice(inputs);
         for e in &self.evals {
-            let range = e.links_start as usize..e.links_end as usize;
-            let sources = &self.link_sources[range.clone()];
-            let weights = &self.link_weights[range];
+            let links = &self.links[e.links_start as usize..e.links_end as usize];
             let values = &self.values;
             let agg = match e.aggregation {
+                // Left to right, one multiply and one add per link (no fused
+                // multiply-add), as Python's `sum`.
                 Aggregation::Sum => {
                     let mut s = 0.0;
-                    for (&src, &w) in sources.iter().zip(weights) {
-                        s += values[src as usize] * w;
+                    for l in links {
+                        s += values[l.source as usize] * l.weight;
                     }
                     s
                 }
-                other => other.apply(
-                    sources
-                        .iter()
-                        .zip(weights)
-                        .map(|(&src, &w)| values[src as usize] * w),
-                ),
+                other => other.apply(links.iter().map(|l| values[l.source as usize] * l.weight)),
             };
             self.values[e.slot as usize] = e.activation.apply(e.bias + e.response * agg);
         }
@@ -276,7 +278,7 @@ impl FeedForwardNetwork {
 
     /// Number of links (enabled connections actually used).
     pub fn num_links(&self) -> usize {
-        self.link_sources.len()
+        self.links.len()
     }
 }
 
