@@ -6,8 +6,9 @@ use burn::tensor::activation::{relu, tanh};
 use burn::tensor::{Device, Tensor};
 use rand_chacha::ChaCha8Rng;
 
+use crate::config::OutputInit;
 use crate::frozen::{Activation, FrozenMlp};
-use crate::layer::{OUTPUT_BOUND, fan_in_bound, linear_to_host, seeded_linear};
+use crate::layer::{fan_in_bound, linear_to_host, seeded_linear};
 
 /// A burn module mapping a batch of observations `[batch, obs_dim]` to a batch of
 /// actions `[batch, act_dim]` in [−1, 1].
@@ -38,7 +39,8 @@ pub struct MlpActor {
 }
 
 impl MlpActor {
-    /// A freshly initialised actor (PyTorch-style hidden layers, ±3·10⁻³ output layer).
+    /// A freshly initialised actor: U(±1/√fan_in) in every layer (PyTorch's default, the
+    /// crate's default [`OutputInit`]).
     pub fn new(
         obs_dim: usize,
         hidden: [usize; 2],
@@ -46,14 +48,30 @@ impl MlpActor {
         rng: &mut ChaCha8Rng,
         device: &Device,
     ) -> Self {
+        Self::with_output_init(obs_dim, hidden, act_dim, OutputInit::default(), rng, device)
+    }
+
+    /// A freshly initialised actor whose output layer is initialised as `output_init` says.
+    pub fn with_output_init(
+        obs_dim: usize,
+        hidden: [usize; 2],
+        act_dim: usize,
+        output_init: OutputInit,
+        rng: &mut ChaCha8Rng,
+        device: &Device,
+    ) -> Self {
+        let out_bound = output_init.bound(hidden[1]);
         Self {
             hidden1: seeded_linear(obs_dim, hidden[0], fan_in_bound(obs_dim), rng, device),
             hidden2: seeded_linear(hidden[0], hidden[1], fan_in_bound(hidden[0]), rng, device),
-            output: seeded_linear(hidden[1], act_dim, OUTPUT_BOUND, rng, device),
+            output: seeded_linear(hidden[1], act_dim, out_bound, rng, device),
         }
     }
 
     /// Copy the weights into an allocation-free forward pass for acting and evaluation.
+    ///
+    /// On an owned `MlpActor`, `actor.freeze()` resolves to burn's `Module::freeze` (which
+    /// takes `self`); write `(&actor).freeze()` or `MlpActor::freeze(&actor)` there.
     pub fn freeze(&self) -> FrozenMlp {
         let layers = [&self.hidden1, &self.hidden2, &self.output];
         let acts = [Activation::Relu, Activation::Relu, Activation::Tanh];
@@ -78,5 +96,44 @@ impl Actor for MlpActor {
 
     fn act_dim(&self) -> usize {
         self.output.weight.shape().dims::<2>()[1]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frozen::FrozenActor;
+    use crate::rng::seeded;
+    use burn::tensor::TensorData;
+
+    #[test]
+    fn frozen_copy_acts_like_the_burn_module() {
+        let device = Device::flex();
+        // Paper init keeps the outputs near 0; fan-in init makes them large enough to compare.
+        let actor = MlpActor::with_output_init(
+            12,
+            [150, 300],
+            2,
+            OutputInit::FanIn,
+            &mut seeded(3, 0),
+            &device,
+        );
+        let mut frozen = MlpActor::freeze(&actor); // `actor.freeze()` is burn's Module::freeze
+        for k in 0..8 {
+            let obs: Vec<f32> = (0..12)
+                .map(|j| ((j * 7 + k * 3) as f32 * 0.61).sin() * 2.0)
+                .collect();
+            let x = Tensor::<2>::from_data(TensorData::new(obs.clone(), [1, 12]), &device);
+            let want = actor.forward(x).into_data().try_into_vec::<f32>().unwrap();
+            let mut got = [0.0f32; 2];
+            frozen.act(&obs, &mut got);
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() < 1e-5, "frozen {got:?} vs burn {want:?}");
+            }
+            assert!(
+                want.iter().any(|w| w.abs() > 1e-2),
+                "outputs too small to compare: {want:?}"
+            );
+        }
     }
 }

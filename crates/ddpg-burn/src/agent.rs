@@ -67,7 +67,14 @@ impl Ddpg<MlpActor> {
     /// (e.g. `Device::flex()`).
     pub fn mlp(obs_dim: usize, act_dim: usize, config: DdpgConfig, device: &Device) -> Self {
         let mut rng = seeded(config.seed, stream::WEIGHTS);
-        let actor = MlpActor::new(obs_dim, config.hidden, act_dim, &mut rng, device);
+        let actor = MlpActor::with_output_init(
+            obs_dim,
+            config.hidden,
+            act_dim,
+            config.output_init,
+            &mut rng,
+            device,
+        );
         Self::new(actor, config)
     }
 }
@@ -87,7 +94,16 @@ impl<A: Actor> Ddpg<A> {
         let (obs_dim, act_dim) = (actor.obs_dim(), actor.act_dim());
         let actor = actor.train();
         let mut critic_rng = seeded(config.seed, stream::CRITIC_WEIGHTS);
-        let critic = Critic::new(obs_dim, act_dim, config.hidden, &mut critic_rng, &plain).train();
+        let critic = Critic::new(
+            obs_dim,
+            act_dim,
+            config.hidden,
+            config.critic_action,
+            config.output_init,
+            &mut critic_rng,
+            &plain,
+        )
+        .train();
         let noise = OuNoise::new(
             act_dim,
             config.ou_mu,
@@ -267,6 +283,48 @@ impl<A: Actor> Ddpg<A> {
         }))
     }
 
+    /// Install `actor` as the new online actor, keeping everything the critic has learnt.
+    ///
+    /// Iterative ERL hands DDPG a new topology each round; throwing away the critic and the
+    /// replay buffer with the old actor would waste the experience they hold. The target
+    /// actor becomes a copy of `actor` and the actor's Adam state starts afresh (its moments
+    /// belong to the old parameters); the critic, target critic, critic optimizer, buffer,
+    /// noise, minibatch RNG and step counters are kept. The rollback snapshot, if any, takes
+    /// the new actor too, so a rollback never brings the old topology back.
+    ///
+    /// `actor` may be on a plain or an autodiff device; it is moved to this agent's device.
+    /// Fails, changing nothing, if its widths differ from this agent's or a parameter is
+    /// not finite.
+    pub fn replace_actor(&mut self, actor: A) -> Result<(), DdpgError> {
+        let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
+        let (new_obs, new_act) = (actor.obs_dim(), actor.act_dim());
+        if (new_obs, new_act) != (obs, act) {
+            return Err(DdpgError::ActorShape {
+                new_obs,
+                new_act,
+                obs,
+                act,
+            });
+        }
+        if let Some(value) = first_non_finite(&actor) {
+            return Err(DdpgError::BadInput {
+                what: "replacement actor",
+                detail: format!("a parameter is {value}"),
+            });
+        }
+        let plain = self.device.clone().inner();
+        let actor = actor.fork(&plain).train();
+        let target_actor = detached_copy(&actor);
+        let actor_optim = OptimizerSlot(adam());
+        if let Some(snap) = &mut self.last_good {
+            snap.set_actor(actor.clone(), target_actor.clone(), actor_optim.clone());
+        }
+        self.actor = actor;
+        self.target_actor = target_actor;
+        self.actor_optim = actor_optim;
+        Ok(())
+    }
+
     /// Read a scalar loss back, failing on NaN or infinity.
     fn finite(&self, loss: Tensor<1>, what: &str) -> Result<f32, Divergence> {
         let value: f32 = loss.into_scalar();
@@ -316,4 +374,135 @@ fn check_input(what: &'static str, values: &[f32], width: usize) -> Result<(), D
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frozen::FrozenActor;
+    use burn::module::{ModuleMapper, ModuleVisitor, Param};
+
+    /// Every float parameter of a module, in visiting order.
+    fn flat<M: Module>(m: &M) -> Vec<f32> {
+        #[derive(Default)]
+        struct All(Vec<f32>);
+        impl ModuleVisitor for All {
+            fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+                self.0
+                    .extend(p.val().into_data().try_into_vec::<f32>().unwrap());
+            }
+        }
+        let mut all = All::default();
+        m.visit(&mut all);
+        all.0
+    }
+
+    fn trained_agent() -> Ddpg<MlpActor> {
+        let config = DdpgConfig {
+            hidden: [8, 8],
+            batch_size: 4,
+            learning_starts: 4,
+            ..DdpgConfig::thesis()
+        };
+        let mut agent = Ddpg::mlp(2, 1, config, &Device::flex());
+        for k in 0..8 {
+            let x = k as f32 / 8.0;
+            agent
+                .observe(&Transition {
+                    obs: &[x, -x],
+                    action: &[x],
+                    reward: x,
+                    next_obs: &[-x, x],
+                    terminated: false,
+                })
+                .unwrap();
+        }
+        for _ in 0..3 {
+            agent.update().unwrap().unwrap();
+        }
+        agent.checkpoint_if_finite().unwrap();
+        agent
+    }
+
+    #[test]
+    fn replace_actor_swaps_the_actor_and_keeps_the_critic_and_experience() {
+        let mut agent = trained_agent();
+        // Another topology (5/7 hidden instead of 8/8), built on the plain device.
+        let new = MlpActor::new(2, [5, 7], 1, &mut seeded(9, 0), &Device::flex());
+        let new_params = flat(&new);
+        // `MlpActor::freeze(&new)`, not `new.freeze()`: on an owned value that is burn's `Module::freeze`.
+        let mut expected = MlpActor::freeze(&new);
+        let critic_before = flat(agent.critic());
+        let target_critic_before = flat(&agent.target_critic);
+        let (len, steps, updates) = (agent.buffer().len(), agent.env_steps(), agent.updates());
+        let noise = agent.noise.state();
+
+        agent.replace_actor(new).unwrap();
+
+        assert_eq!(flat(agent.actor()), new_params);
+        assert_eq!(flat(agent.target_actor()), new_params);
+        for obs in [[0.3f32, -0.2], [-1.0, 0.5]] {
+            let mut want = [0.0f32];
+            expected.act(&obs, &mut want);
+            let got = agent.act(&obs, false);
+            assert!((got[0] - want[0]).abs() < 1e-6, "{got:?} vs {want:?}");
+        }
+        assert_eq!(flat(agent.critic()), critic_before);
+        assert_eq!(flat(&agent.target_critic), target_critic_before);
+        assert_eq!(agent.buffer().len(), len);
+        assert_eq!(agent.env_steps(), steps);
+        assert_eq!(agent.updates(), updates);
+        assert_eq!(agent.noise.state(), noise);
+
+        // The new actor trains (Adam knows its parameters) and its target follows.
+        assert!(agent.update().unwrap().is_some());
+        assert_ne!(flat(agent.actor()), new_params);
+        assert_ne!(flat(agent.target_actor()), new_params);
+        assert_eq!(flat(agent.target_actor()).len(), new_params.len());
+
+        // A rollback restores the new topology, not the old one.
+        agent.rollback().unwrap();
+        assert_eq!(flat(agent.actor()), new_params);
+        assert_eq!(flat(agent.target_actor()), new_params);
+        assert!(agent.update().unwrap().is_some());
+    }
+
+    #[test]
+    fn replace_actor_rejects_other_widths_and_non_finite_weights() {
+        let mut agent = trained_agent();
+        let before = flat(agent.actor());
+        let wide = MlpActor::new(3, [8, 8], 1, &mut seeded(9, 0), &Device::flex());
+        let err = agent.replace_actor(wide).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                DdpgError::ActorShape {
+                    new_obs: 3,
+                    new_act: 1,
+                    obs: 2,
+                    act: 1
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("obs_dim 3"), "{err}");
+
+        struct Poison;
+        impl ModuleMapper for Poison {
+            fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
+                p.map(|t| t.mul_scalar(f32::NAN))
+            }
+        }
+        let nan = MlpActor::new(2, [8, 8], 1, &mut seeded(9, 0), &Device::flex()).map(&mut Poison);
+        let err = agent.replace_actor(nan).unwrap_err().to_string();
+        assert!(
+            err.contains("replacement actor") && err.contains("NaN"),
+            "{err}"
+        );
+        assert_eq!(
+            flat(agent.actor()),
+            before,
+            "a refused actor changes nothing"
+        );
+    }
 }

@@ -25,7 +25,8 @@ use crate::replay::ReplayBuffer;
 use crate::rng::RngState;
 
 /// Format version written at the start of every checkpoint.
-const VERSION: u32 = 1;
+/// Version 2 added `DdpgConfig::{critic_action, output_init}`.
+const VERSION: u32 = 2;
 
 /// An in-memory copy of everything an update changes (burn tensors are immutable
 /// values, so cloning the modules and optimizers is a snapshot).
@@ -38,6 +39,16 @@ pub(crate) struct Snapshot<A: Actor> {
     actor_optim: OptimizerSlot,
     critic_optim: OptimizerSlot,
     updates: u64,
+}
+
+impl<A: Actor> Snapshot<A> {
+    /// Swap in a new actor, its target and a fresh actor optimizer (see
+    /// [`Ddpg::replace_actor`]); the critic side stays as it was.
+    pub(crate) fn set_actor(&mut self, actor: A, target_actor: A, actor_optim: OptimizerSlot) {
+        self.actor = actor;
+        self.target_actor = target_actor;
+        self.actor_optim = actor_optim;
+    }
 }
 
 /// What a checkpoint file holds.

@@ -28,13 +28,29 @@ pub enum DdpgError {
         /// The configured checkpoint period.
         checkpoint_every: u64,
     },
-    /// A transition or observation had the wrong width or a non-finite value.
+    /// A transition, observation or replacement actor had the wrong width or a non-finite
+    /// value.
     #[error("bad {what}: {detail}")]
     BadInput {
-        /// "observation", "action", "reward" or "next observation".
+        /// "observation", "action", "reward", "next observation" or "replacement actor".
         what: &'static str,
         /// What was wrong with it.
         detail: String,
+    },
+    /// A replacement actor ([`Ddpg::replace_actor`](crate::Ddpg::replace_actor)) does not fit
+    /// the critic and replay buffer.
+    #[error(
+        "replacement actor has obs_dim {new_obs}, act_dim {new_act}; this agent has {obs}, {act}"
+    )]
+    ActorShape {
+        /// The replacement's observation width.
+        new_obs: usize,
+        /// The replacement's action width.
+        new_act: usize,
+        /// This agent's observation width.
+        obs: usize,
+        /// This agent's action width.
+        act: usize,
     },
     /// Reading or writing a checkpoint file failed.
     #[error("checkpoint {path}: {source}")]

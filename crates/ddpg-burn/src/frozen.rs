@@ -17,6 +17,7 @@ pub enum Activation {
 }
 
 impl Activation {
+    #[inline(always)]
     fn apply(self, xs: &mut [f32]) {
         match self {
             Activation::Identity => {}
@@ -81,6 +82,8 @@ struct Dense {
 pub struct FrozenMlp {
     layers: Vec<Dense>,
     scratch: [Vec<f32>; 2],
+    /// Whether this CPU has AVX2 and FMA (detected at construction).
+    avx2: bool,
 }
 
 impl FrozenMlp {
@@ -133,20 +136,36 @@ impl FrozenMlp {
         Ok(Self {
             layers: dense,
             scratch: [vec![0.0; widest], vec![0.0; widest]],
+            avx2: has_avx2(),
         })
     }
 }
 
 /// `out = x · W + b` for row-major `W [x.len(), out.len()]`: one contiguous axpy per input,
-/// which the compiler vectorises without reassociating sums.
+/// which the compiler vectorises without reassociating sums, so every instruction set gives
+/// the same bits.
+///
+/// Inputs that are exactly zero (half of a ReLU layer's outputs) are skipped: `0·w` adds
+/// nothing to a finite sum.
+#[inline(always)]
 fn dense_forward(x: &[f32], weight: &[f32], bias: &[f32], out: &mut [f32]) {
     out.copy_from_slice(bias);
     let d_out = out.len();
-    for (xi, row) in x.iter().zip(weight.chunks_exact(d_out)) {
+    for (&xi, row) in x.iter().zip(weight.chunks_exact(d_out)) {
+        if xi == 0.0 {
+            continue;
+        }
         for (o, w) in out.iter_mut().zip(row) {
             *o += xi * w;
         }
     }
+}
+
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 impl FrozenActor for FrozenMlp {
@@ -155,6 +174,39 @@ impl FrozenActor for FrozenMlp {
     fn act(&mut self, obs: &[f32], action: &mut [f32]) {
         assert_eq!(obs.len(), self.obs_dim(), "observation width");
         assert_eq!(action.len(), self.act_dim(), "action width");
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is true only if the CPU reported AVX2 and FMA at construction.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.forward_avx2(obs, action)
+            };
+            return;
+        }
+        self.forward(obs, action);
+    }
+
+    fn obs_dim(&self) -> usize {
+        self.layers[0].d_in
+    }
+
+    fn act_dim(&self) -> usize {
+        self.layers[self.layers.len() - 1].d_out
+    }
+}
+
+impl FrozenMlp {
+    /// [`forward`](Self::forward) compiled for AVX2: the crate is built for baseline x86-64
+    /// (SSE2, 4-wide), these loops vectorise 8-wide here. Rust never fuses `a·b + c` into an
+    /// FMA on its own, and the loops do not reassociate, so both paths give the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn forward_avx2(&mut self, obs: &[f32], action: &mut [f32]) {
+        self.forward(obs, action);
+    }
+
+    #[inline(always)]
+    fn forward(&mut self, obs: &[f32], action: &mut [f32]) {
         let [a, b] = &mut self.scratch;
         let (mut input, mut output) = (a, b);
         let last = self.layers.len() - 1;
@@ -169,14 +221,6 @@ impl FrozenActor for FrozenMlp {
             layer.activation.apply(out);
             std::mem::swap(&mut input, &mut output);
         }
-    }
-
-    fn obs_dim(&self) -> usize {
-        self.layers[0].d_in
-    }
-
-    fn act_dim(&self) -> usize {
-        self.layers[self.layers.len() - 1].d_out
     }
 }
 
@@ -202,6 +246,53 @@ mod tests {
         let mut out = [0.0];
         net.act(&[1.0, 2.0], &mut out);
         assert!((out[0] - 0.6_f32.tanh()).abs() < 1e-7);
+    }
+
+    /// A 12 → 150 → 300 → 2 network with weights in ±0.2 and some exact zeros in the input.
+    fn racing_sized() -> (FrozenMlp, Vec<Vec<f32>>) {
+        let mut rng = crate::rng::seeded(7, 0);
+        let mut draw = move || rand::RngExt::random_range(&mut rng, -0.2f32..0.2);
+        let dims = [
+            (12, 150, Activation::Relu),
+            (150, 300, Activation::Relu),
+            (300, 2, Activation::Tanh),
+        ];
+        let layers: Vec<_> = dims
+            .iter()
+            .map(|&(i, o, a)| {
+                let w: Vec<f32> = (0..i * o).map(|_| draw()).collect();
+                let b: Vec<f32> = (0..o).map(|_| draw()).collect();
+                (w, b, i, o, a)
+            })
+            .collect();
+        let obs = (0..16)
+            .map(|k| {
+                (0..12)
+                    .map(|j| if (j + k) % 5 == 0 { 0.0 } else { draw() * 5.0 })
+                    .collect()
+            })
+            .collect();
+        (FrozenMlp::from_layers(layers).unwrap(), obs)
+    }
+
+    #[test]
+    fn vectorised_and_baseline_paths_agree_bit_for_bit() {
+        let (mut net, observations) = racing_sized();
+        if !net.avx2 {
+            println!("skipped: this CPU has no AVX2+FMA, so only the baseline path exists");
+            return;
+        }
+        for obs in &observations {
+            let (mut fast, mut plain) = ([0.0f32; 2], [0.0f32; 2]);
+            net.act(obs, &mut fast);
+            net.forward(obs, &mut plain);
+            assert_eq!(
+                fast.map(f32::to_bits),
+                plain.map(f32::to_bits),
+                "obs {obs:?}"
+            );
+            assert!(fast.iter().all(|a| a.abs() < 1.0 && *a != 0.0));
+        }
     }
 
     #[test]

@@ -36,7 +36,7 @@ mod train;
 pub use actor::{Actor, MlpActor};
 pub use agent::{Ddpg, Losses};
 pub use backend::Backend;
-pub use config::{DdpgConfig, THESIS_TEXT_BATCH_SIZE};
+pub use config::{CriticAction, DdpgConfig, OutputInit, THESIS_TEXT_BATCH_SIZE};
 pub use critic::Critic;
 pub use env::{ContinuousEnv, Step};
 pub use error::{DdpgError, Divergence};
