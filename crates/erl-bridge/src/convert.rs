@@ -43,7 +43,7 @@ impl GenomeActor {
     ///
     /// The actor's output for an observation equals
     /// `neat_core::FeedForwardNetwork::create(genome, config).activate(obs)` up to f32
-    /// rounding.
+    /// rounding, which [`crate::f32_error_bound`] bounds for a given observation.
     pub fn from_genome(
         genome: &Genome,
         config: &GenomeConfig,

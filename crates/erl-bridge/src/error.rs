@@ -64,6 +64,14 @@ pub enum ConvertError {
         /// `num_outputs`.
         outputs: usize,
     },
+    /// An observation has the wrong number of values.
+    #[error("the observation has {got} values, the genome {expected} inputs")]
+    ObservationWidth {
+        /// Values given.
+        got: usize,
+        /// `num_inputs`.
+        expected: usize,
+    },
     /// Back-conversion would add a trained absent connection that closes a cycle
     /// through the genome's other (e.g. disabled) connections.
     #[error("trained absent connection {key:?} would close a cycle in the genome")]

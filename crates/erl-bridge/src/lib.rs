@@ -8,6 +8,7 @@
 //!   each node's bias, response and activation; it implements [`ddpg_burn::Actor`].
 //! * [`convert`] builds it from a genome ([`GenomeActor::from_genome`]) and writes a
 //!   trained one back ([`GenomeActor::to_genome`]).
+//! * [`rounding`] bounds how far the f32 actor can be from neat-core's f64 network.
 //! * [`dot`] describes the converted structure in words and as Graphviz DOT.
 //! * [`schedule`] runs sequential ERL (the thesis) and iterative ERL over any
 //!   [`ddpg_burn::ContinuousEnv`].
@@ -47,6 +48,8 @@ pub mod error;
 pub mod example;
 /// Layers and proxies (no burn).
 pub mod layering;
+/// How far the f32 actor can be from neat-core's f64 network.
+pub mod rounding;
 /// The ERL schedules.
 pub mod schedule;
 
@@ -55,3 +58,4 @@ pub use convert::{AbsentConnections, ConvertOptions, clamp_to_config};
 pub use dot::{describe, to_dot};
 pub use error::ConvertError;
 pub use layering::{Layering, ParameterCount, Unit};
+pub use rounding::{Bounded, f32_error_bound};

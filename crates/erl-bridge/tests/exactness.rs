@@ -6,7 +6,9 @@ use std::collections::BTreeSet;
 use burn::module::{Module, ModuleMapper, Param};
 use burn::tensor::{Device, Tensor, TensorData};
 use ddpg_burn::{Actor, FrozenActor};
-use erl_bridge::{AbsentConnections, ConvertError, ConvertOptions, GenomeActor, Layering, Unit};
+use erl_bridge::{
+    AbsentConnections, ConvertError, ConvertOptions, GenomeActor, Layering, Unit, f32_error_bound,
+};
 use neat_core::config::GenomeConfig;
 use neat_core::{
     Activation, Aggregation, Config, ConnectionGene, FeedForwardNetwork, Genome, NodeGene, NodeKey,
@@ -15,7 +17,19 @@ use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// The issue's tolerance. Where f32 itself cannot promise it (a deep genome whose
+/// layers amplify rounding), the test allows the f32 forward error bound of that genome
+/// and observation instead ([`erl_bridge::rounding`]), and nothing more.
 const TOL: f64 = 1e-5;
+
+/// The tolerance for each output of `genome` on `obs`: 1e-5, or the f32 bound if larger.
+fn tolerances(genome: &Genome, gc: &GenomeConfig, obs: &[f32]) -> Vec<f64> {
+    f32_error_bound(genome, gc, obs)
+        .unwrap()
+        .iter()
+        .map(|b| TOL.max(b.error))
+        .collect()
+}
 
 /// Activations whose f32 and f64 forms stay within the tolerance on moderate inputs
 /// (inv, log, exp, square and cube amplify rounding without bound).
@@ -230,20 +244,23 @@ fn check_genome(seed: u64, absent: AbsentConnections) {
     for b in 0..batch {
         let x = &obs[b * n_in..(b + 1) * n_in];
         let want = neat_outputs(&genome, &config, x);
+        let tol = tolerances(&genome, gc, x);
         let mut fast = vec![0.0f32; n_out];
         frozen.act(x, &mut fast);
         for o in 0..n_out {
             let got = f64::from(ours[b * n_out + o]);
             assert!(
-                (got - want[o]).abs() <= TOL,
-                "seed {seed}: output {o}: burn {got}, neat {}",
-                want[o]
+                (got - want[o]).abs() <= tol[o],
+                "seed {seed}: output {o}: burn {got}, neat {}, tolerance {:e}",
+                want[o],
+                tol[o]
             );
             let got = f64::from(fast[o]);
             assert!(
-                (got - want[o]).abs() <= TOL,
-                "seed {seed}: output {o}: frozen {got}, neat {}",
-                want[o]
+                (got - want[o]).abs() <= tol[o],
+                "seed {seed}: output {o}: frozen {got}, neat {}, tolerance {:e}",
+                want[o],
+                tol[o]
             );
         }
     }
@@ -279,39 +296,83 @@ fn check_genome(seed: u64, absent: AbsentConnections) {
             .collect();
         assert_eq!(kept, orig, "topology kept");
     }
+    let mut tol_back = Vec::with_capacity(batch * n_out);
     for b in 0..batch {
-        let want = neat_outputs(&back, &config, &obs[b * n_in..(b + 1) * n_in]);
+        let x = &obs[b * n_in..(b + 1) * n_in];
+        let want = neat_outputs(&back, &config, x);
+        let tol = tolerances(&back, gc, x);
         for o in 0..n_out {
             let got = f64::from(ours[b * n_out + o]);
             assert!(
-                (got - want[o]).abs() <= TOL,
-                "seed {seed}: trained output {o}: burn {got}, back {}",
-                want[o]
+                (got - want[o]).abs() <= tol[o],
+                "seed {seed}: trained output {o}: burn {got}, back {}, tolerance {:e}",
+                want[o],
+                tol[o]
             );
         }
+        tol_back.extend(tol);
     }
-    // And converting the written-back genome again reproduces the trained actor.
+    // And converting the written-back genome again reproduces the trained actor (two f32
+    // evaluations of one genome, each within its bound of the f64 one).
     let again = GenomeActor::from_genome(&back, gc, ConvertOptions { absent }, &device).unwrap();
     let twice = actor_outputs(&again, &obs, batch, &device);
-    for (a, b) in twice.iter().zip(&ours) {
+    for ((a, b), tol) in twice.iter().zip(&ours).zip(&tol_back) {
         assert!(
-            (a - b).abs() <= 1e-5,
+            f64::from((a - b).abs()) <= 2.0 * tol,
             "seed {seed}: reconverted {a} vs trained {b}"
         );
     }
 }
 
 // proptest draws the seed from which each case builds its random genome and inputs.
-// Its own generator is fixed so CI is repeatable: with random runs, seed
-// 8283924026828103273 (trainable absent connections) once missed 1e-5 (error 1.18e-5,
-// f32 rounding through a deep genome); that open finding is tracked with the ERL issue.
+// Its own generator is fixed so CI is repeatable; `PROPTEST_RNG_SEED=<n>` runs other
+// cases (proptest reads it only when the config leaves the seed at its default).
 fn repeatable() -> ProptestConfig {
+    let fixed = std::env::var("PROPTEST_RNG_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0x05EE_DE71);
     ProptestConfig {
         cases: 96,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x05EE_DE71),
+        rng_seed: proptest::test_runner::RngSeed::Fixed(fixed),
         failure_persistence: None,
         ..ProptestConfig::default()
     }
+}
+
+/// A random run's find: six layers deep, f32 rounding at node 345 (selu, 2.5e-7) grows
+/// through `sin(5z)` at node 99 (slope 5) and two more layers to 1.18e-5 at output 1.
+/// A plain f32 evaluation in neat-core's own order lands on the same value, so it is
+/// f32, not the conversion: the error stays within the f32 bound, which here exceeds 1e-5.
+#[test]
+fn deep_genome_misses_1e_5_only_within_its_f32_bound() {
+    let seed = 8_283_924_026_828_103_273;
+    check_genome(seed, AbsentConnections::Trainable);
+    check_genome(seed, AbsentConnections::Frozen);
+
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (n_in, n_out) = (rng.random_range(1..7usize), rng.random_range(1..4usize));
+    let config = config(n_in, n_out);
+    let genome = random_genome(&mut rng, &config.genome);
+    let x: Vec<f32> = (0..n_in).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let actor = GenomeActor::from_genome(
+        &genome,
+        &config.genome,
+        ConvertOptions::default(),
+        &Device::flex(),
+    )
+    .unwrap();
+    let got = f64::from(actor_outputs(&actor, &x, 1, &Device::flex())[1]);
+    let want = neat_outputs(&genome, &config, &x)[1];
+    let bound = f32_error_bound(&genome, &config.genome, &x).unwrap()[1];
+    assert_eq!(bound.value, want);
+    let err = (got - want).abs();
+    assert!(err > TOL, "the case no longer misses 1e-5: {err:e}");
+    assert!(
+        err <= bound.error,
+        "error {err:e} above the f32 bound {:e}",
+        bound.error
+    );
 }
 
 proptest! {

@@ -203,6 +203,7 @@ fn iterative_erl_reseeds_the_population_and_improves() {
         stall: None,
         convert: ConvertOptions::default(),
         seed: 5,
+        keep_critic: false,
     };
     let start = best_initial(&config.neat, config.seed);
     let mut log = Vec::new();
@@ -252,5 +253,52 @@ fn iterative_erl_reseeds_the_population_and_improves() {
     assert!(
         end > start,
         "iterative ERL ended at {end}, started at {start}"
+    );
+}
+
+#[test]
+fn keep_critic_carries_the_agent_across_rounds() {
+    let round = Round {
+        generations: 1,
+        ddpg_episodes: 4,
+    };
+    let run_two_rounds = |keep_critic: bool| {
+        let config = IterativeConfig {
+            neat: neat_config(),
+            ddpg: ddpg_config(),
+            rounds: vec![round; 2],
+            stall: None,
+            convert: ConvertOptions::default(),
+            seed: 9,
+            keep_critic,
+        };
+        let mut run = IterativeErl::new(config, Device::flex());
+        let env = &mut Tracking::new();
+        let mut steps = Vec::new();
+        while run.run_round(env, &mut |_| {}).unwrap().is_some() {
+            let agent = run.agent().unwrap();
+            steps.push((agent.buffer().len(), agent.env_steps(), agent.updates()));
+        }
+        let last = run.rounds_done().last().unwrap().evolved.clone();
+        (steps, last, run)
+    };
+    // Each DDPG episode of the tracking task is 10 steps.
+    let per_round = 4 * 10;
+    let (kept, evolved, run) = run_two_rounds(true);
+    assert_eq!(kept[0].0, per_round);
+    assert_eq!(kept[1].0, 2 * per_round, "buffer carried over");
+    assert_eq!(kept[1].1, 2 * per_round as u64, "step counter carried over");
+    assert!(kept[1].2 > kept[0].2, "updates carried over");
+    // The kept agent acts with round 1's genome, not round 0's.
+    let actor = run.agent().unwrap().actor();
+    assert_eq!(actor.structure().template.connections, evolved.connections);
+
+    let (fresh, _, _) = run_two_rounds(false);
+    assert_eq!(fresh[0].0, per_round);
+    assert_eq!(fresh[1].0, per_round, "a new agent starts an empty buffer");
+    assert_eq!(fresh[1].1, per_round as u64);
+    assert!(
+        kept[1].2 > fresh[1].2,
+        "the kept agent has updated for longer"
     );
 }

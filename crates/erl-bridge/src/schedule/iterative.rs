@@ -2,8 +2,9 @@
 //! train, putting each trained actor back into the NEAT population as a genome, so
 //! that evolution can build on it and hand DDPG a fresh topology when training stalls.
 //!
-//! The population persists across rounds; each round's DDPG agent is new (critic and
-//! replay buffer included), seeded with `ddpg.seed + round`.
+//! The population persists across rounds. Each round's DDPG agent is new (critic and
+//! replay buffer included), seeded with `ddpg.seed + round`, unless
+//! [`IterativeConfig::keep_critic`] hands the new actor to the same agent.
 
 use burn::tensor::Device;
 use ddpg_burn::{ContinuousEnv, Ddpg, DdpgConfig};
@@ -37,6 +38,14 @@ pub struct IterativeConfig {
     pub convert: ConvertOptions,
     /// Seed of the population and of the episode seeds.
     pub seed: u64,
+    /// Rounds after the first give their actor to the previous round's agent
+    /// ([`Ddpg::replace_actor`]): critic, replay buffer, noise and step counters carry
+    /// over, the target actor and the actor's Adam state start afresh. The new actor
+    /// then learns from a critic that already values the task, and no experience is
+    /// thrown away; but that critic was fitted to the old actor's actions, so a very
+    /// different topology may first be pulled towards the old policy. Off (`false`):
+    /// every round starts a new agent, seeded `ddpg.seed + round`.
+    pub keep_critic: bool,
 }
 
 impl IterativeConfig {
@@ -60,6 +69,7 @@ impl IterativeConfig {
             stall: None,
             convert: ConvertOptions::default(),
             seed: 0,
+            keep_critic: false,
         }
     }
 }
@@ -184,9 +194,21 @@ impl IterativeErl {
             self.config.convert,
             &self.device,
         )?;
-        let mut ddpg = self.config.ddpg.clone();
-        ddpg.seed = ddpg.seed.wrapping_add(r as u64);
-        let agent = self.agent.insert(Ddpg::new(actor, ddpg));
+        let agent = match self.agent.take() {
+            Some(mut agent) if self.config.keep_critic => match agent.replace_actor(actor) {
+                Ok(()) => agent,
+                Err(e) => {
+                    self.agent = Some(agent);
+                    return Err(e.into());
+                }
+            },
+            _ => {
+                let mut ddpg = self.config.ddpg.clone();
+                ddpg.seed = ddpg.seed.wrapping_add(r as u64);
+                Ddpg::new(actor, ddpg)
+            }
+        };
+        let agent = self.agent.insert(agent);
         let ran = train_episodes(
             agent,
             env,
