@@ -4,6 +4,7 @@
 //! `cargo run --release --example ddpg_etrack2 -- [--episodes N] [--seed S] [--out DIR] [--resume]`
 
 use clap::Parser;
+use erl_racing::laptimes::markdown_table;
 use erl_racing::run::{RunArgs, ddpg};
 
 #[derive(Parser)]
@@ -13,6 +14,8 @@ struct Args {
 }
 
 fn main() -> anyhow::Result<()> {
-    ddpg(&Args::parse().run)?;
+    let trained = ddpg(&Args::parse().run)?;
+    println!("{}", trained.dir.display());
+    print!("{}", markdown_table(&trained.laps));
     Ok(())
 }

@@ -1,9 +1,11 @@
-//! The thesis's evaluation (§4.1): one no-reset lap from the grid per track.
+//! The thesis's evaluation (§4.1): one no-reset lap from the grid per track, on the
+//! embedded simulator or on an SCR server's track.
 
-use scr_env::{EnvConfig, RacingEnv, SimLink, Starts};
+use scr_env::{EnvConfig, Link, RacingEnv, SimLink, Starts};
 use scr_sim::track::Track;
 use scr_sim::world::SimConfig;
 
+use crate::drive::bot_race;
 use crate::laptimes::LapResult;
 use crate::policy::Policy;
 
@@ -17,6 +19,17 @@ pub fn evaluation_lap(
     policy: &mut dyn Policy,
 ) -> Result<LapResult, scr_env::EnvError> {
     let link = SimLink::new(track.clone(), SimConfig::default(), Starts::Configured);
+    lap_on(agent, track.name(), link, policy)
+}
+
+/// Drives `policy` for one lap from the start of whatever `link` drives on (a real
+/// server's own track, named `track` in the result).
+pub fn lap_on<L: Link>(
+    agent: &str,
+    track: &str,
+    link: L,
+    policy: &mut dyn Policy,
+) -> Result<LapResult, scr_env::EnvError> {
     let mut env = RacingEnv::new(link, EnvConfig::evaluation_lap())?;
     let mut obs = env.reset(0)?;
     let stats = loop {
@@ -29,7 +42,7 @@ pub fn evaluation_lap(
     let lap_time_s = stats.lap_times.first().copied();
     Ok(LapResult {
         agent: agent.to_owned(),
-        track: track.name().to_owned(),
+        track: track.to_owned(),
         lap_time_s,
         wall_contacts: stats.wall_contacts,
         off_track_s: stats.off_track_s,
@@ -39,6 +52,19 @@ pub fn evaluation_lap(
             (None, None) => Some("unknown".to_owned()),
         },
     })
+}
+
+/// The reference bot's lap from the grid of `track`, as a row of the same table.
+pub fn bot_lap(track: &Track) -> LapResult {
+    let report = bot_race(track, 1);
+    LapResult {
+        agent: "Bot".to_owned(),
+        track: report.track,
+        lap_time_s: report.lap_times.first().copied(),
+        wall_contacts: report.wall_contacts as u32,
+        off_track_s: report.off_track_s,
+        dnf_reason: report.stopped,
+    }
 }
 
 #[cfg(test)]

@@ -4,10 +4,13 @@
 //! - [`laptimes`]: the lap-time table (thesis Table 5) as Markdown and CSV.
 //! - [`plot`]: learning curves as PNG (thesis Figures 16, 18, 22, 23).
 //! - [`run`]: one experiment end to end (the examples and `erl-racing train`).
-//! - [`train`]: NEAT and DDPG training runs on the racing task.
+//! - [`train`]: NEAT, DDPG, ERL and iterative ERL training runs on the racing task.
 //! - [`run_dir`]: a run's directory: config, manifest, log, checkpoints, results.
+//! - [`saved_agent`]: a trained agent read back from its run directory.
 //! - [`evaluate`]: the thesis's evaluation lap on each track.
 //! - [`policy`]: what drives the car (a genome's network, an actor, a closure).
+//! - [`genome_file`]: genomes as JSON files (`best-genome.json`).
+//! - [`link`]: where a run drives (`embedded` or `udp://HOST:PORT`).
 //! - [`racing_task`]: the racing environment as the learners' environment trait.
 //! - [`progress`]: the progress bar.
 //! - [`drive`]: the reference bot's races (`erl-racing drive`).
@@ -17,11 +20,14 @@ pub mod atomic;
 pub mod drive;
 pub mod episode_log;
 pub mod evaluate;
+pub mod genome_file;
 pub mod laptimes;
+pub mod link;
 pub mod plot;
 pub mod policy;
 pub mod progress;
 pub mod racing_task;
 pub mod run;
 pub mod run_dir;
+pub mod saved_agent;
 pub mod train;

@@ -11,7 +11,12 @@ use scr_sim::track::{Track, import_file};
 use scr_sim::world::{SimConfig, Start};
 
 use erl_racing::drive::bot_race;
-use erl_racing::laptimes::format_lap_time;
+use erl_racing::episode_log::EpisodeLog;
+use erl_racing::laptimes::{self, format_lap_time, markdown_table};
+use erl_racing::link::LinkSpec;
+use erl_racing::plot::learning_curves;
+use erl_racing::run::{self, RunArgs};
+use erl_racing::saved_agent::run_label;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -26,6 +31,51 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Train a learner on e-track-2 with the thesis's config, then evaluate it on the four
+    /// thesis tracks. Writes a run directory (config, manifest, episodes.csv, checkpoints,
+    /// best genome/actor, laptimes.md/.csv, learning-curve.png).
+    Train {
+        /// The learner: neat (Appendix A), ddpg (Appendix B), erl (Appendix C then B),
+        /// erl-iterative (rounds of NEAT → DDPG, the thesis's future work).
+        algorithm: Algorithm,
+        #[command(flatten)]
+        run: RunArgs,
+    },
+    /// Train all four learners side by side, race the reference bot, and write the
+    /// combined lap-time table and learning curves (the thesis's Table 5 and Figure 23).
+    Compare {
+        #[command(flatten)]
+        run: RunArgs,
+    },
+    /// Drive the agent saved in a run directory: one lap of each thesis track on the
+    /// embedded simulator, or one lap on an SCR server (real TORCS) with --link.
+    Eval {
+        /// The run directory (e.g. runs/erl-seed1).
+        #[arg(long)]
+        agent: PathBuf,
+        /// `embedded`, or `udp://HOST:PORT` of an SCR server (TORCS's first scr_server car
+        /// listens on 3001).
+        #[arg(long, default_value = "embedded")]
+        link: LinkSpec,
+        /// The server's track, as the table should name it (with --link udp://…).
+        #[arg(long, default_value = "server")]
+        track: String,
+        /// Also write laptimes.md and laptimes.csv into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Draw the learning curves of one or more run directories on one chart.
+    Plot {
+        /// Run directories (each holds episodes.csv).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// The PNG to write.
+        #[arg(long, default_value = "learning-curves.png")]
+        out: PathBuf,
+        /// Chart title.
+        #[arg(long, default_value = "Learning curves on e-track-2")]
+        title: String,
+    },
     /// Race the built-in reference bot on the embedded simulator and print its lap times.
     Drive {
         /// Drive the built-in bot (the reference driver; the only driver `drive` has today).
@@ -74,6 +124,14 @@ enum Command {
     },
 }
 
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum Algorithm {
+    Neat,
+    Ddpg,
+    Erl,
+    ErlIterative,
+}
+
 fn load_track(name: &str) -> Result<Track> {
     if name.ends_with(".xml") {
         Track::from_torcs_xml(name).with_context(|| format!("cannot import TORCS track {name}"))
@@ -89,6 +147,51 @@ fn load_track(name: &str) -> Result<Track> {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Train { algorithm, run } => {
+            let trained = match algorithm {
+                Algorithm::Neat => run::neat(&run),
+                Algorithm::Ddpg => run::ddpg(&run),
+                Algorithm::Erl => run::erl(&run),
+                Algorithm::ErlIterative => run::erl_iterative(&run),
+            }?;
+            println!("run directory: {}", trained.dir.display());
+            print!("{}", markdown_table(&trained.laps));
+            Ok(())
+        }
+        Command::Compare { run } => {
+            print!("{}", markdown_table(&run::compare(&run)?));
+            Ok(())
+        }
+        Command::Eval {
+            agent,
+            link,
+            track,
+            out,
+        } => {
+            let laps = run::evaluate_run(&agent, &link, &track)?;
+            if let Some(out) = out {
+                std::fs::create_dir_all(&out)
+                    .with_context(|| format!("cannot create {}", out.display()))?;
+                laptimes::write(&out, &laps)
+                    .with_context(|| format!("cannot write lap times into {}", out.display()))?;
+            }
+            print!("{}", markdown_table(&laps));
+            Ok(())
+        }
+        Command::Plot { runs, out, title } => {
+            let curves = runs
+                .iter()
+                .map(|dir| {
+                    let label = run_label(dir)?;
+                    let rows = EpisodeLog::read(&dir.join("episodes.csv"))?;
+                    Ok(run::curve(&label, &rows))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            learning_curves(&out, &title, &curves)
+                .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", out.display()))?;
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
         Command::Drive {
             bot: _,
             tracks,

@@ -1,6 +1,6 @@
 //! The training progress bar: episode, best return, ETA (indicatif); `--quiet` for logs.
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 use crate::episode_log::EpisodeRecord;
 
@@ -13,12 +13,15 @@ pub struct TrainingProgress {
 }
 
 impl TrainingProgress {
-    /// A bar over `episodes` episodes, starting at `done`; `quiet` prints log lines instead.
-    pub fn new(label: &str, episodes: u64, done: u64, quiet: bool) -> Self {
+    /// A bar in `bars` over `episodes` episodes, starting at `done`; `quiet` prints log
+    /// lines instead.
+    pub fn new(bars: &MultiProgress, label: &str, episodes: u64, done: u64, quiet: bool) -> Self {
         let bar = (!quiet).then(|| {
-            let bar = ProgressBar::new(episodes)
-                .with_position(done)
-                .with_prefix(label.to_owned());
+            let bar = bars.add(
+                ProgressBar::new(episodes)
+                    .with_position(done)
+                    .with_prefix(label.to_owned()),
+            );
             bar.set_style(
                 ProgressStyle::with_template(
                     "{prefix:>5} [{bar:30}] {pos}/{len} episodes, {msg}, ETA {eta}",

@@ -1,14 +1,30 @@
 //! The racing environment seen through the learners' small environment trait
 //! ([`ddpg_burn::ContinuousEnv`]), so DDPG and the ERL schedules train on it unchanged.
 
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::rc::Rc;
+
 use ddpg_burn::{ContinuousEnv, Step};
 use scr_env::{EnvError, EpisodeStats, Link, RacingEnv};
 
-/// A [`RacingEnv`] as a [`ContinuousEnv`]; keeps the statistics of the last finished episode.
+/// A [`RacingEnv`] as a [`ContinuousEnv`]; keeps the statistics of finished episodes.
 #[derive(Debug)]
 pub struct RacingTask<L> {
     env: RacingEnv<L>,
-    last_episode: Option<EpisodeStats>,
+    finished: FinishedEpisodes,
+}
+
+/// The statistics of the episodes a [`RacingTask`] finished, in order, readable while a
+/// schedule holds the task (from its per-episode callback).
+#[derive(Debug, Clone, Default)]
+pub struct FinishedEpisodes(Rc<RefCell<VecDeque<EpisodeStats>>>);
+
+impl FinishedEpisodes {
+    /// The oldest finished episode not taken yet (each episode is reported once).
+    pub fn take(&self) -> Option<EpisodeStats> {
+        self.0.borrow_mut().pop_front()
+    }
 }
 
 impl<L: Link> RacingTask<L> {
@@ -16,13 +32,18 @@ impl<L: Link> RacingTask<L> {
     pub fn new(env: RacingEnv<L>) -> Self {
         Self {
             env,
-            last_episode: None,
+            finished: FinishedEpisodes::default(),
         }
     }
 
-    /// The statistics of the last finished episode, taken (each episode is reported once).
+    /// The statistics of the oldest finished episode not taken yet.
     pub fn take_episode(&mut self) -> Option<EpisodeStats> {
-        self.last_episode.take()
+        self.finished.take()
+    }
+
+    /// A handle on the finished episodes that outlives borrows of the task.
+    pub fn finished_episodes(&self) -> FinishedEpisodes {
+        self.finished.clone()
     }
 
     /// The wrapped environment.
@@ -53,7 +74,7 @@ impl<L: Link> ContinuousEnv for RacingTask<L> {
         ];
         let step = self.env.step(action)?;
         if let Some(stats) = step.info.episode {
-            self.last_episode = Some(stats);
+            self.finished.0.borrow_mut().push_back(stats);
         }
         Ok(Step {
             obs: step.observation,

@@ -1,25 +1,31 @@
 //! One experiment end to end, as the examples and `erl-racing train` run it: open the run
-//! directory, train with progress, evaluate on the thesis's tracks, write the lap-time
-//! table and the learning curve.
+//! directory, train with progress, evaluate the saved agent on the thesis's tracks, write
+//! the lap-time table and the learning curve. [`compare`] runs all four learners.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use indicatif::MultiProgress;
+use scr_env::{UdpConfig, UdpLink};
 use scr_sim::track::Track;
 
-use crate::episode_log::EpisodeLog;
-use crate::evaluate::{THESIS_TRACKS, evaluation_lap};
+use crate::episode_log::{EpisodeLog, EpisodeRecord};
+use crate::evaluate::{THESIS_TRACKS, bot_lap, evaluation_lap, lap_on};
 use crate::laptimes::{self, LapResult};
+use crate::link::LinkSpec;
 use crate::plot::{Curve, learning_curves};
-use crate::policy::{NetworkPolicy, Policy};
 use crate::progress::TrainingProgress;
 use crate::run_dir::RunDir;
-use crate::train::{ddpg::DdpgExperiment, neat::NeatExperiment};
+use crate::saved_agent::{SavedAgent, run_label};
+use crate::train::ddpg::DdpgExperiment;
+use crate::train::erl::ErlExperiment;
+use crate::train::iterative::IterativeExperiment;
+use crate::train::neat::NeatExperiment;
 
 /// The flags every training run takes; the defaults are the thesis's.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
-    /// Training episodes (the thesis: 2500).
+    /// Training episodes (the thesis: 2500 for every learner).
     #[arg(long, default_value_t = 2500)]
     pub episodes: u64,
     /// Master seed: the same seed gives the same run.
@@ -31,95 +37,220 @@ pub struct RunArgs {
     /// Continue the run in --out from its last checkpoint.
     #[arg(long)]
     pub resume: bool,
-    /// Log lines instead of a progress bar.
+    /// Train against an SCR server (`udp://HOST:PORT`: real TORCS with scr_server, or
+    /// `erl-racing serve`) instead of the embedded simulator; episodes then run one at a
+    /// time, from the server's own track and start.
+    #[arg(long, default_value = "embedded")]
+    pub link: LinkSpec,
+    /// Log a line every 50 episodes instead of drawing a progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Where progress bars are drawn (several runs at once share one).
+    #[arg(skip)]
+    pub bars: MultiProgress,
 }
 
 impl RunArgs {
+    /// The thesis's defaults with `seed`, as the command line gives them.
+    pub fn thesis(seed: u64) -> Self {
+        Self {
+            episodes: 2500,
+            seed,
+            out: None,
+            resume: false,
+            link: LinkSpec::Embedded,
+            quiet: false,
+            bars: MultiProgress::new(),
+        }
+    }
+
     fn dir(&self, algorithm: &str) -> PathBuf {
         self.out
             .clone()
             .unwrap_or_else(|| PathBuf::from(format!("runs/{algorithm}-seed{}", self.seed)))
     }
+
+    fn progress(&self, label: &str, episodes: u64, dir: &RunDir) -> Result<TrainingProgress> {
+        Ok(TrainingProgress::new(
+            &self.bars,
+            label,
+            episodes,
+            dir.episode_log()?.len(),
+            self.quiet,
+        ))
+    }
+}
+
+/// What a finished training run leaves: its directory and its evaluation.
+#[derive(Debug, Clone)]
+pub struct Trained {
+    /// The run directory.
+    pub dir: PathBuf,
+    /// The evaluation laps (thesis tracks on the embedded simulator).
+    pub laps: Vec<LapResult>,
 }
 
 /// Trains NEAT (Appendix A) and evaluates its best genome.
-pub fn neat(args: &RunArgs) -> Result<Vec<LapResult>> {
+pub fn neat(args: &RunArgs) -> Result<Trained> {
     let mut wanted = NeatExperiment::thesis(args.seed);
     wanted.experiment.episodes = args.episodes;
+    wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("neat"), "neat", args.seed, wanted, args.resume)?;
-    let mut progress = TrainingProgress::new(
-        "NEAT",
-        exp.experiment.episodes,
-        dir.episode_log()?.len(),
-        args.quiet,
-    );
-    let best = crate::train::neat::train(&dir, &exp, |row| progress.episode(row))?;
+    let mut progress = args.progress("NEAT", exp.experiment.episodes, &dir)?;
+    crate::train::neat::train(&dir, &exp, |row| progress.episode(row))?;
     progress.finish();
-    let config = neat_core::Config::from_str(&exp.neat_ini)?;
-    let results = evaluate_all("NEAT", || {
-        Ok(Box::new(NetworkPolicy::new(&best, &config)?) as Box<dyn Policy>)
-    })?;
-    finish(&mut dir, "NEAT", &results)?;
-    Ok(results)
+    finish(&mut dir)
 }
 
 /// Trains DDPG (Appendix B) and evaluates its actor, acting without exploration.
-pub fn ddpg(args: &RunArgs) -> Result<Vec<LapResult>> {
+pub fn ddpg(args: &RunArgs) -> Result<Trained> {
     let mut wanted = DdpgExperiment::thesis(args.seed);
     wanted.experiment.episodes = args.episodes;
+    wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("ddpg"), "ddpg", args.seed, wanted, args.resume)?;
-    let mut progress = TrainingProgress::new(
-        "DDPG",
-        exp.experiment.episodes,
-        dir.episode_log()?.len(),
-        args.quiet,
-    );
-    let agent = crate::train::ddpg::train(&dir, &exp, |row| progress.episode(row))?;
+    let mut progress = args.progress("DDPG", exp.experiment.episodes, &dir)?;
+    crate::train::ddpg::train(&dir, &exp, |row| progress.episode(row))?;
     progress.finish();
-    let frozen = agent.actor().freeze();
-    let results = evaluate_all("DDPG", || {
-        let mut frozen = frozen.clone();
-        Ok(Box::new(move |obs: &[f32]| {
-            let mut action = [0.0_f32; 2];
-            ddpg_burn::FrozenActor::act(&mut frozen, obs, &mut action);
-            action
-        }) as Box<dyn Policy>)
-    })?;
-    finish(&mut dir, "DDPG", &results)?;
-    Ok(results)
+    finish(&mut dir)
 }
 
-fn evaluate_all(
-    agent: &str,
-    mut policy: impl FnMut() -> Result<Box<dyn Policy>>,
-) -> Result<Vec<LapResult>> {
-    THESIS_TRACKS
-        .iter()
-        .map(|name| {
-            let track = Track::builtin(name)?;
-            Ok(evaluation_lap(agent, &track, policy()?.as_mut())?)
-        })
-        .collect()
+/// Trains sequential ERL (Appendix C NEAT, conversion, Appendix B DDPG) and evaluates
+/// the trained actor.
+pub fn erl(args: &RunArgs) -> Result<Trained> {
+    let mut wanted = ErlExperiment::thesis(args.seed).with_episodes(args.episodes)?;
+    wanted.experiment.link = args.link.clone();
+    let (mut dir, exp) = RunDir::open(args.dir("erl"), "erl", args.seed, wanted, args.resume)?;
+    let mut progress = args.progress("ERL", exp.experiment.episodes, &dir)?;
+    crate::train::erl::train(&dir, &exp, |row| progress.episode(row))?;
+    progress.finish();
+    finish(&mut dir)
 }
 
-fn finish(dir: &mut RunDir, label: &str, results: &[LapResult]) -> Result<()> {
-    laptimes::write(dir.path(), results)
-        .with_context(|| format!("cannot write the lap times in {}", dir.path().display()))?;
-    let rows = EpisodeLog::read(&dir.file("episodes.csv"))?;
-    let curve = Curve {
+/// Trains iterative ERL (three rounds of NEAT → DDPG) and evaluates the last actor.
+pub fn erl_iterative(args: &RunArgs) -> Result<Trained> {
+    let mut wanted = IterativeExperiment::thesis(args.seed).with_episodes(args.episodes);
+    wanted.experiment.link = args.link.clone();
+    let (mut dir, exp) = RunDir::open(
+        args.dir("erl-iterative"),
+        "erl-iterative",
+        args.seed,
+        wanted,
+        args.resume,
+    )?;
+    let mut progress = args.progress("ERL-i", exp.experiment.episodes, &dir)?;
+    crate::train::iterative::train(&dir, &exp, |row| progress.episode(row))?;
+    progress.finish();
+    finish(&mut dir)
+}
+
+/// Evaluates the agent saved in `run`: on the embedded simulator, one lap of each of the
+/// thesis's tracks; over UDP, one lap of the server's track (named `track` in the table).
+pub fn evaluate_run(run: &Path, link: &LinkSpec, track: &str) -> Result<Vec<LapResult>> {
+    let agent = SavedAgent::open(run)?;
+    let label = agent.label();
+    match link {
+        LinkSpec::Embedded => THESIS_TRACKS
+            .iter()
+            .map(|name| {
+                let track = Track::builtin(name)?;
+                Ok(evaluation_lap(label, &track, agent.policy()?.as_mut())?)
+            })
+            .collect(),
+        LinkSpec::Udp(host_port) => {
+            let udp = UdpLink::connect(UdpConfig::resolve(host_port)?)?;
+            let lap = lap_on(label, track, udp, agent.policy()?.as_mut())
+                .with_context(|| format!("evaluation lap against {link}"))?;
+            Ok(vec![lap])
+        }
+    }
+}
+
+/// The curve of a run's `episodes.csv`, with a mark where the phase changes.
+pub fn curve(label: &str, rows: &[EpisodeRecord]) -> Curve {
+    let marks = rows
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[0].phase != w[1].phase)
+        .map(|(i, w)| (i + 1, format!("{} → {}", w[0].phase, w[1].phase)))
+        .collect();
+    Curve {
         label: label.to_owned(),
         rewards: rows.iter().map(|r| r.episode_return).collect(),
-        marks: vec![],
-    };
+        marks,
+    }
+}
+
+fn finish(dir: &mut RunDir) -> Result<Trained> {
+    let laps = evaluate_run(dir.path(), &LinkSpec::Embedded, "")?;
+    laptimes::write(dir.path(), &laps)
+        .with_context(|| format!("cannot write the lap times in {}", dir.path().display()))?;
+    let label = run_label(dir.path())?;
+    let rows = EpisodeLog::read(&dir.file("episodes.csv"))?;
     learning_curves(
         &dir.file("learning-curve.png"),
         &format!("{label} on e-track-2"),
-        &[curve],
+        &[curve(&label, &rows)],
     )
     .map_err(|e| anyhow::anyhow!("cannot draw the learning curve: {e}"))?;
     dir.finish()?;
-    print!("{}", laptimes::markdown_table(results));
-    Ok(())
+    Ok(Trained {
+        dir: dir.path().to_owned(),
+        laps,
+    })
+}
+
+/// The thesis's whole comparison (§4, Table 5, Figure 23) plus iterative ERL: the four
+/// learners trained side by side (threads; NEAT also races its genomes in parallel) in
+/// `<out>/<algorithm>`, the reference bot, one lap per agent and track, the curves on
+/// one chart. Writes `<out>/laptimes.md`, `laptimes.csv`, `learning-curves.png`.
+pub fn compare(args: &RunArgs) -> Result<Vec<LapResult>> {
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("runs/compare-seed{}", args.seed)));
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    type Learner = fn(&RunArgs) -> Result<Trained>;
+    let learners: [(&str, Learner); 4] = [
+        ("neat", neat),
+        ("ddpg", ddpg),
+        ("erl", erl),
+        ("erl-iterative", erl_iterative),
+    ];
+    let trained: Vec<Result<Trained>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = learners
+            .iter()
+            .map(|&(name, learner)| {
+                let mut args = args.clone();
+                args.out = Some(out.join(name));
+                scope.spawn(move || learner(&args).with_context(|| format!("the {name} run")))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(anyhow::anyhow!("a run panicked")))
+            })
+            .collect()
+    });
+    let trained = trained.into_iter().collect::<Result<Vec<_>>>()?;
+    let mut laps: Vec<LapResult> = Vec::new();
+    for name in THESIS_TRACKS {
+        laps.push(bot_lap(&Track::builtin(name)?));
+    }
+    let mut curves = Vec::new();
+    for run in &trained {
+        laps.extend(run.laps.iter().cloned());
+        let label = run_label(&run.dir)?;
+        let rows = EpisodeLog::read(&run.dir.join("episodes.csv"))?;
+        curves.push(curve(&label, &rows));
+    }
+    laptimes::write(&out, &laps)?;
+    learning_curves(
+        &out.join("learning-curves.png"),
+        "NEAT, DDPG, ERL and iterative ERL on e-track-2",
+        &curves,
+    )
+    .map_err(|e| anyhow::anyhow!("cannot draw the learning curves: {e}"))?;
+    Ok(laps)
 }

@@ -44,8 +44,8 @@ pub enum RunDirError {
     /// The directory holds a run already and `--resume` was not given.
     #[error("{0} already holds a run; pass --resume to continue it or choose another --out")]
     Exists(PathBuf),
-    /// `--resume` was given but there is nothing to resume.
-    #[error("{0} holds no run to resume (no manifest.toml)")]
+    /// `--resume` was given (or a run was to be read) but there is no run there.
+    #[error("{0} holds no run (no manifest.toml)")]
     NothingToResume(PathBuf),
 }
 
@@ -124,6 +124,18 @@ impl RunDir {
         let dir = Self { path, manifest };
         dir.write_manifest()?;
         Ok((dir, config))
+    }
+
+    /// Reads the manifest and the stored config of the run in `path`, without opening it.
+    pub fn read<C: for<'de> Deserialize<'de>>(path: &Path) -> Result<(Manifest, C), RunDirError> {
+        let manifest_path = path.join("manifest.toml");
+        if !manifest_path.exists() {
+            return Err(RunDirError::NothingToResume(path.to_owned()));
+        }
+        Ok((
+            read_toml(&manifest_path)?,
+            read_toml(&path.join("config.toml"))?,
+        ))
     }
 
     /// The directory.

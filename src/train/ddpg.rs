@@ -8,10 +8,9 @@ use burn::tensor::Device;
 use ddpg_burn::{Actor, Ddpg, DdpgConfig, DdpgError, MlpActor, Transition};
 use serde::{Deserialize, Serialize};
 
-use crate::atomic::write_atomic;
-use crate::episode_log::{EpisodeLog, EpisodeRecord};
+use crate::episode_log::EpisodeRecord;
 use crate::run_dir::RunDir;
-use crate::train::{Experiment, episode_seed, record};
+use crate::train::{Experiment, StageProgress, episode_seed, keep_logged, record};
 
 /// A DDPG experiment: the shared setup plus the hyperparameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -35,14 +34,25 @@ impl DdpgExperiment {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-struct Progress {
-    episodes_done: u64,
-    wall_clock_s: f64,
+const STAGE: &str = "ddpg";
+const CHECKPOINT: &str = "checkpoint.ddpg";
+
+/// Where a DDPG stage sits in its run: ERL trains after a NEAT stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct After {
+    /// Episodes logged before this stage (its first row of `episodes.csv` is this index).
+    pub episodes: u64,
+    /// Wall-clock seconds spent before this stage.
+    pub wall_clock_s: f64,
 }
 
-const CHECKPOINT: &str = "checkpoint.ddpg";
-const PROGRESS: &str = "progress.toml";
+impl After {
+    /// A run that starts with DDPG.
+    pub const NOTHING: After = After {
+        episodes: 0,
+        wall_clock_s: 0.0,
+    };
+}
 
 /// Runs (or resumes) DDPG with the standard 150/300 MLP actor in `dir`.
 pub fn train(
@@ -57,37 +67,36 @@ pub fn train(
         exp.ddpg.clone(),
         &Device::flex(),
     );
-    train_actor(dir, exp, agent, "ddpg", on_episode)
+    train_actor(dir, exp, agent, After::NOTHING, on_episode)
 }
 
-/// Runs (or resumes) DDPG on any actor (ERL passes a converted genome); `phase` names the
-/// rows in `episodes.csv`.
+/// Runs (or resumes) DDPG for `exp.experiment.episodes` episodes on any actor (ERL passes
+/// a converted genome), logging them after the episodes of earlier stages.
 pub fn train_actor<A: Actor>(
     dir: &RunDir,
     exp: &DdpgExperiment,
     mut agent: Ddpg<A>,
-    phase: &str,
+    after: After,
     mut on_episode: impl FnMut(&EpisodeRecord),
 ) -> Result<Ddpg<A>> {
-    let mut progress = match std::fs::read_to_string(dir.file(PROGRESS)) {
-        Ok(text) => {
-            let progress: Progress = toml::from_str(&text)
-                .with_context(|| format!("{}", dir.file(PROGRESS).display()))?;
-            EpisodeLog::truncate(&dir.file("episodes.csv"), progress.episodes_done as usize)?;
+    let mut progress = match StageProgress::load(dir, STAGE)? {
+        Some(progress) => {
             agent
                 .load(dir.file(CHECKPOINT))
                 .context("cannot resume from the DDPG checkpoint")?;
             progress
         }
-        Err(_) => Progress {
+        None => StageProgress {
             episodes_done: 0,
             wall_clock_s: 0.0,
         },
     };
+    keep_logged(dir, after.episodes + progress.episodes_done)?;
     let mut env = exp.experiment.make_env()?;
     let mut log = dir.episode_log()?;
     let started = Instant::now();
-    for k in progress.episodes_done..exp.experiment.episodes {
+    for local in progress.episodes_done..exp.experiment.episodes {
+        let k = after.episodes + local;
         let mut obs = env.reset(episode_seed(exp.experiment.seed, k))?;
         agent.begin_episode();
         let stats = loop {
@@ -114,21 +123,16 @@ pub fn train_actor<A: Actor>(
             }
             obs = step.observation;
         };
-        let row = record(k, phase, &stats, started, progress.wall_clock_s);
+        let clock = after.wall_clock_s + progress.wall_clock_s;
+        let row = record(k, STAGE, &stats, started, clock);
         log.append(&row)?;
         on_episode(&row);
-        if (k + 1) % exp.checkpoint_every.max(1) == 0 || k + 1 == exp.experiment.episodes {
+        let done = local + 1;
+        if done % exp.checkpoint_every.max(1) == 0 || done == exp.experiment.episodes {
             agent.checkpoint_if_finite()?;
             agent.save(dir.file(CHECKPOINT), true)?;
-            progress = Progress {
-                episodes_done: k + 1,
-                ..progress
-            };
-            let now = Progress {
-                wall_clock_s: progress.wall_clock_s + started.elapsed().as_secs_f64(),
-                ..progress
-            };
-            write_atomic(&dir.file(PROGRESS), toml::to_string(&now)?.as_bytes())?;
+            progress.episodes_done = done;
+            progress.save(dir, STAGE, started)?;
         }
     }
     Ok(agent)

@@ -10,10 +10,11 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
-use crate::episode_log::{EpisodeLog, EpisodeRecord};
+use crate::episode_log::EpisodeRecord;
+use crate::genome_file;
 use crate::policy::{NetworkPolicy, Policy};
 use crate::run_dir::RunDir;
-use crate::train::{Experiment, episode_seed, record};
+use crate::train::{Experiment, StageProgress, episode_seed, keep_logged, record};
 
 /// A NEAT experiment: the shared setup plus the neat-python INI config, stored verbatim.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,15 +35,8 @@ impl NeatExperiment {
     }
 }
 
-/// How far a run got: written after every generation's checkpoint.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-struct Progress {
-    episodes_done: u64,
-    wall_clock_s: f64,
-}
-
+const STAGE: &str = "neat";
 const CHECKPOINT: &str = "checkpoint.neat";
-const PROGRESS: &str = "progress.toml";
 
 /// Runs (or resumes) NEAT in `dir`; calls `on_episode` for every logged episode; returns
 /// the best genome found. Writes `best-genome.json` and `best-genome.dot` as it improves.
@@ -54,24 +48,25 @@ pub fn train(
     let config = Config::from_str(&exp.neat_ini).context("the NEAT config in config.toml")?;
     let pop_size = config.neat.pop_size as u64;
     let generations = exp.experiment.episodes / pop_size.max(1);
-    let (mut population, mut progress) = match std::fs::read_to_string(dir.file(PROGRESS)) {
-        Ok(text) => {
-            let progress: Progress = toml::from_str(&text)
-                .with_context(|| format!("{}", dir.file(PROGRESS).display()))?;
-            EpisodeLog::truncate(&dir.file("episodes.csv"), progress.episodes_done as usize)?;
-            (
-                Population::restore_checkpoint(dir.file(CHECKPOINT))?,
-                progress,
-            )
-        }
-        Err(_) => (
+    let (mut population, mut progress) = match StageProgress::load(dir, STAGE)? {
+        Some(progress) => (
+            Population::restore_checkpoint(dir.file(CHECKPOINT))
+                .context("cannot resume from the NEAT checkpoint")?,
+            progress,
+        ),
+        None => (
             Population::new(config.clone(), exp.experiment.seed),
-            Progress {
+            StageProgress {
                 episodes_done: 0,
                 wall_clock_s: 0.0,
             },
         ),
     };
+    // Rows after the checkpoint are run again; once the stage is over, the rows after it
+    // belong to a later stage (ERL's DDPG) and stay.
+    if (population.generation() as u64) < generations {
+        keep_logged(dir, progress.episodes_done)?;
+    }
     let mut log = dir.episode_log()?;
     let started = Instant::now();
     let mut best: Option<Genome> = population.best_genome().cloned();
@@ -81,11 +76,15 @@ pub fn train(
         let mut failure: Option<anyhow::Error> = None;
         population.run(
             |genomes, config| {
-                let results: Vec<Result<scr_env::EpisodeStats>> = genomes
-                    .par_iter()
-                    .enumerate()
-                    .map(|(i, (_, genome))| race(exp, genome, config, base + i as u64))
-                    .collect();
+                let race_one = |(i, (_, genome)): (usize, &(u64, Genome))| {
+                    race(exp, genome, config, base + i as u64)
+                };
+                // A server has one car: over UDP the genomes race one after another.
+                let results: Vec<Result<scr_env::EpisodeStats>> = if exp.experiment.parallel() {
+                    genomes.par_iter().enumerate().map(race_one).collect()
+                } else {
+                    genomes.iter().enumerate().map(race_one).collect()
+                };
                 for (i, ((_, genome), result)) in genomes.iter_mut().zip(results).enumerate() {
                     match result {
                         Ok(stats) => {
@@ -114,32 +113,14 @@ pub fn train(
             && best.as_ref().is_none_or(|b| champion.fitness > b.fitness)
         {
             best = Some(champion.clone());
-            write_atomic(
-                &dir.file("best-genome.json"),
-                best_genome_json(champion)?.as_bytes(),
-            )?;
+            genome_file::write(&dir.file("best-genome.json"), champion)?;
             let dot = neat_core::dot::to_dot(champion, &config.genome, &Default::default());
             write_atomic(&dir.file("best-genome.dot"), dot.as_bytes())?;
         }
         population.save_checkpoint(dir.file(CHECKPOINT))?;
-        let now = Progress {
-            wall_clock_s: progress.wall_clock_s + started.elapsed().as_secs_f64(),
-            ..progress
-        };
-        write_atomic(&dir.file(PROGRESS), toml::to_string(&now)?.as_bytes())?;
+        progress.save(dir, STAGE, started)?;
     }
     best.context("no generation was evaluated: --episodes is smaller than the population size")
-}
-
-/// The genome as JSON; genes as lists, since JSON object keys cannot be the
-/// `(from, to)` pairs that key a genome's connections.
-fn best_genome_json(genome: &Genome) -> serde_json::Result<String> {
-    serde_json::to_string_pretty(&serde_json::json!({
-        "key": genome.key,
-        "fitness": genome.fitness,
-        "nodes": genome.nodes.values().collect::<Vec<_>>(),
-        "connections": genome.connections.values().collect::<Vec<_>>(),
-    }))
 }
 
 /// One episode of `genome` with the start position of episode `k`.

@@ -1,0 +1,163 @@
+//! A trained agent read back from its run directory, so it can drive again: on the
+//! thesis's tracks, or against a real TORCS (`erl-racing eval --agent RUN --link udp://…`).
+//!
+//! What is read depends on the run's algorithm (its manifest): NEAT's `best-genome.json`,
+//! DDPG's `checkpoint.ddpg`, ERL's `trained-genome.json` (the trained actor written back
+//! as a genome; the conversion is exact, so converting it again gives the same actor).
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use burn::tensor::Device;
+use ddpg_burn::{Ddpg, FrozenActor, FrozenMlp, MlpActor};
+use erl_bridge::{FrozenGenomeActor, GenomeActor};
+use neat_core::{Config, Genome};
+
+use crate::genome_file;
+use crate::policy::{NetworkPolicy, Policy};
+use crate::run_dir::RunDir;
+use crate::train::ddpg::DdpgExperiment;
+use crate::train::erl::ErlExperiment;
+use crate::train::iterative::IterativeExperiment;
+use crate::train::neat::NeatExperiment;
+
+/// A trained agent, ready to drive.
+#[derive(Debug, Clone)]
+pub enum SavedAgent {
+    /// A NEAT genome and the config its network is built with.
+    Neat {
+        /// The best genome.
+        genome: Genome,
+        /// The NEAT config.
+        config: Box<Config>,
+    },
+    /// DDPG's trained actor.
+    Ddpg(FrozenMlp),
+    /// A trained converted genome, from sequential (`iterative: false`) or iterative ERL.
+    Erl {
+        /// The actor.
+        actor: FrozenGenomeActor,
+        /// Whether it came from iterative ERL.
+        iterative: bool,
+    },
+}
+
+impl SavedAgent {
+    /// Reads the agent of the run in `dir`.
+    pub fn open(dir: &Path) -> Result<Self> {
+        let (manifest, _): (_, toml::Value) = RunDir::read(dir)?;
+        let in_run = |what: &str| format!("{} (run {})", what, dir.display());
+        match manifest.algorithm.as_str() {
+            "neat" => {
+                let (_, exp): (_, NeatExperiment) = RunDir::read(dir)?;
+                let config = Config::from_str(&exp.neat_ini).context(in_run("the NEAT config"))?;
+                let genome = genome_file::read(&dir.join("best-genome.json"))?;
+                NetworkPolicy::new(&genome, &config).context(in_run("the best genome"))?;
+                Ok(Self::Neat {
+                    genome,
+                    config: Box::new(config),
+                })
+            }
+            "ddpg" => {
+                let (_, exp): (_, DdpgExperiment) = RunDir::read(dir)?;
+                let mut agent = Ddpg::mlp(
+                    exp.experiment.env.observation.len(),
+                    scr_env::ACTION_SIZE,
+                    exp.ddpg.clone(),
+                    &Device::flex(),
+                );
+                agent
+                    .load(dir.join("checkpoint.ddpg"))
+                    .context(in_run("cannot load the DDPG checkpoint"))?;
+                Ok(Self::Ddpg(MlpActor::freeze(agent.actor())))
+            }
+            "erl" => {
+                let (_, exp): (_, ErlExperiment) = RunDir::read(dir)?;
+                Self::erl(dir, &exp.neat_ini, exp.convert, false)
+            }
+            "erl-iterative" => {
+                let (_, exp): (_, IterativeExperiment) = RunDir::read(dir)?;
+                Self::erl(dir, &exp.neat_ini, exp.convert, true)
+            }
+            other => bail!(
+                "{}: unknown algorithm {other:?} in manifest.toml (expected neat, ddpg, erl or erl-iterative)",
+                dir.display()
+            ),
+        }
+    }
+
+    fn erl(
+        dir: &Path,
+        neat_ini: &str,
+        convert: erl_bridge::ConvertOptions,
+        iterative: bool,
+    ) -> Result<Self> {
+        let config = Config::from_str(neat_ini)
+            .with_context(|| format!("the NEAT config of run {}", dir.display()))?;
+        let path = dir.join("trained-genome.json");
+        let genome = genome_file::read(&path).with_context(|| {
+            format!(
+                "the run has not finished training (no usable {})",
+                path.display()
+            )
+        })?;
+        let actor = GenomeActor::from_genome(&genome, &config.genome, convert, &Device::flex())
+            .with_context(|| format!("cannot convert {}", path.display()))?;
+        Ok(Self::Erl {
+            actor: actor.to_frozen(),
+            iterative,
+        })
+    }
+
+    /// The agent's name in tables: `NEAT`, `DDPG`, `ERL`, `ERL-iter`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Self::Neat { .. } => "NEAT",
+            Self::Ddpg(_) => "DDPG",
+            Self::Erl {
+                iterative: false, ..
+            } => "ERL",
+            Self::Erl {
+                iterative: true, ..
+            } => "ERL-iter",
+        }
+    }
+
+    /// A fresh policy that drives like the agent.
+    pub fn policy(&self) -> Result<Box<dyn Policy>> {
+        Ok(match self {
+            Self::Neat { genome, config } => Box::new(NetworkPolicy::new(genome, config)?),
+            Self::Ddpg(actor) => Box::new(FrozenPolicy(actor.clone())),
+            Self::Erl { actor, .. } => Box::new(FrozenPolicy(actor.clone())),
+        })
+    }
+}
+
+/// The table label of a run's algorithm as its manifest names it (`erl` → `ERL`).
+pub fn label_of(algorithm: &str) -> String {
+    match algorithm {
+        "neat" => "NEAT".to_owned(),
+        "ddpg" => "DDPG".to_owned(),
+        "erl" => "ERL".to_owned(),
+        "erl-iterative" => "ERL-iter".to_owned(),
+        other => other.to_owned(),
+    }
+}
+
+/// The table label of the run in `dir`, from its manifest.
+pub fn run_label(dir: &Path) -> Result<String> {
+    let (manifest, _): (_, toml::Value) = RunDir::read(dir)?;
+    Ok(label_of(&manifest.algorithm))
+}
+
+/// Any frozen actor as a policy.
+#[derive(Debug, Clone)]
+pub struct FrozenPolicy<F>(pub F);
+
+impl<F: FrozenActor> Policy for FrozenPolicy<F> {
+    fn act(&mut self, obs: &[f32]) -> [f32; 2] {
+        let mut action = [0.0_f32; 2];
+        self.0.act(obs, &mut action);
+        action
+    }
+}

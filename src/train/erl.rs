@@ -1,0 +1,141 @@
+//! Sequential ERL on the racing task, as the thesis ran it (§3.5): NEAT with the
+//! Appendix C config for 30 generations of 30 genomes (900 episodes), the best genome
+//! converted exactly into a layered actor with proxy nodes (erl-bridge), then DDPG with
+//! Appendix B for the remaining 1600 episodes, the 2500 of the NEAT and DDPG baselines.
+//!
+//! The stages reuse the NEAT and DDPG trainers (parallel genome evaluation, checkpoints,
+//! resume) in one run directory; what this module adds is the conversion in between and
+//! the files that show it: `actor.txt` and `actor.dot` (the thesis's Figure 21) and, at
+//! the end, `trained-genome.json`, the trained actor written back as a genome.
+
+use anyhow::{Context, Result};
+use burn::tensor::Device;
+use ddpg_burn::{Ddpg, DdpgConfig};
+use erl_bridge::{ConvertOptions, GenomeActor};
+use neat_core::{Config, Genome};
+use serde::{Deserialize, Serialize};
+
+use crate::atomic::write_atomic;
+use crate::episode_log::EpisodeRecord;
+use crate::genome_file;
+use crate::run_dir::RunDir;
+use crate::train::ddpg::{After, DdpgExperiment, train_actor};
+use crate::train::neat::NeatExperiment;
+use crate::train::{Experiment, StageProgress};
+
+/// A sequential ERL experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ErlExperiment {
+    /// Track, episodes of both stages together, seed, task.
+    pub experiment: Experiment,
+    /// The NEAT stage's neat-python INI config (the thesis's Appendix C by default).
+    pub neat_ini: String,
+    /// Generations of the NEAT stage (the thesis: 30).
+    pub generations: u64,
+    /// DDPG hyperparameters of the second stage (Appendix B).
+    pub ddpg: DdpgConfig,
+    /// How the genome becomes an actor (absent connections stay zero by default).
+    pub convert: ConvertOptions,
+    /// DDPG episodes between checkpoints.
+    pub checkpoint_every: u64,
+}
+
+/// What an ERL run leaves: the genome NEAT evolved and the agent DDPG trained from it.
+#[derive(Debug)]
+pub struct ErlResult {
+    /// The NEAT stage's best genome, the actor's starting point.
+    pub evolved: Genome,
+    /// The trained agent; `agent.actor()` is the trained converted genome.
+    pub agent: Ddpg<GenomeActor>,
+}
+
+impl ErlExperiment {
+    /// The thesis's ERL run: 30 × 30 NEAT episodes, then 1600 of DDPG.
+    pub fn thesis(seed: u64) -> Self {
+        Self {
+            experiment: Experiment::thesis(seed),
+            neat_ini: neat_core::config::THESIS_ERL_INI.to_owned(),
+            generations: 30,
+            ddpg: DdpgConfig::thesis().with_seed(seed),
+            convert: ConvertOptions::default(),
+            checkpoint_every: 50,
+        }
+    }
+
+    /// The thesis's run shortened to `episodes` in all, keeping its split (900 of 2500
+    /// to NEAT, at least one generation).
+    pub fn with_episodes(mut self, episodes: u64) -> Result<Self> {
+        let pop = self.pop_size()?;
+        let neat = (episodes * 900 / 2500).max(pop);
+        self.generations = (neat / pop).max(1);
+        self.experiment.episodes = episodes.max(self.generations * pop);
+        Ok(self)
+    }
+
+    fn pop_size(&self) -> Result<u64> {
+        let config = Config::from_str(&self.neat_ini).context("the ERL NEAT config")?;
+        Ok((config.neat.pop_size as u64).max(1))
+    }
+
+    /// The NEAT stage as a NEAT experiment.
+    pub fn neat_stage(&self) -> Result<NeatExperiment> {
+        let mut experiment = self.experiment.clone();
+        experiment.episodes = self.generations * self.pop_size()?;
+        Ok(NeatExperiment {
+            experiment,
+            neat_ini: self.neat_ini.clone(),
+        })
+    }
+
+    /// The DDPG stage as a DDPG experiment over the episodes NEAT left (`neat_episodes`).
+    pub fn ddpg_stage(&self, neat_episodes: u64) -> DdpgExperiment {
+        let mut experiment = self.experiment.clone();
+        experiment.episodes = self.experiment.episodes.saturating_sub(neat_episodes);
+        DdpgExperiment {
+            experiment,
+            ddpg: self.ddpg.clone(),
+            checkpoint_every: self.checkpoint_every,
+        }
+    }
+}
+
+/// Runs (or resumes) both stages in `dir`.
+pub fn train(
+    dir: &RunDir,
+    exp: &ErlExperiment,
+    mut on_episode: impl FnMut(&EpisodeRecord),
+) -> Result<ErlResult> {
+    let neat = exp.neat_stage()?;
+    let evolved = crate::train::neat::train(dir, &neat, &mut on_episode)?;
+    let neat_done = StageProgress::load(dir, "neat")?
+        .context("the NEAT stage finished without writing its progress")?;
+    let config = Config::from_str(&exp.neat_ini)?;
+    let actor = GenomeActor::from_genome(&evolved, &config.genome, exp.convert, &Device::flex())
+        .context("cannot convert the evolved genome into an actor")?;
+    let layering = &actor.structure().layering;
+    write_atomic(
+        &dir.file("actor.txt"),
+        erl_bridge::describe(layering, &evolved).as_bytes(),
+    )?;
+    write_atomic(
+        &dir.file("actor.dot"),
+        erl_bridge::to_dot(layering, &evolved).as_bytes(),
+    )?;
+    let after = After {
+        episodes: neat_done.episodes_done,
+        wall_clock_s: neat_done.wall_clock_s,
+    };
+    let agent = train_actor(
+        dir,
+        &exp.ddpg_stage(neat_done.episodes_done),
+        Ddpg::new(actor, exp.ddpg.clone()),
+        after,
+        on_episode,
+    )?;
+    let trained = agent
+        .actor()
+        .to_genome()
+        .context("cannot write the trained actor back as a genome")?;
+    genome_file::write(&dir.file("trained-genome.json"), &trained)?;
+    Ok(ErlResult { evolved, agent })
+}
