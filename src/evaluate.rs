@@ -1,7 +1,7 @@
 //! The thesis's evaluation (§4.1): one no-reset lap from the grid per track, on the
 //! embedded simulator or on an SCR server's track.
 
-use scr_env::{EnvConfig, Link, RacingEnv, SimLink, Starts};
+use scr_env::{EndReason, EnvConfig, Link, RacingEnv, SimLink, Starts};
 use scr_sim::track::Track;
 use scr_sim::world::SimConfig;
 
@@ -48,6 +48,11 @@ pub fn lap_on<L: Link>(
         off_track_s: stats.off_track_s,
         dnf_reason: match (lap_time_s, stats.end_reason) {
             (Some(_), _) => None,
+            // The server ends a race early only by eliminating the car (TORCS: the
+            // lap-time limit for a car that is too slow, or damage).
+            (None, Some(EndReason::RaceOver)) => {
+                Some("eliminated: too slow for the lap-time limit, or damaged".to_owned())
+            }
             (None, Some(reason)) => Some(reason.to_string()),
             (None, None) => Some("unknown".to_owned()),
         },

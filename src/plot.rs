@@ -68,11 +68,20 @@ pub fn learning_curves(
         .max()
         .unwrap_or(0)
         .max(1);
+    // The axis spans the rolling curves, not the raw rewards: a single disastrous or
+    // lucky episode would otherwise flatten every curve into a line (raw values beyond
+    // it are clipped at the frame).
     let (lo, hi) = curves
         .iter()
-        .flat_map(|c| c.rewards.iter().copied())
+        .flat_map(|c| {
+            rolling_mean(&c.rewards, WINDOW)
+                .into_iter()
+                .chain(rolling_max(&c.rewards, WINDOW))
+        })
         .filter(|v| v.is_finite())
         .fold((0.0_f64, 1.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    let pad = 0.05 * (hi - lo);
+    let (lo, hi) = (lo - pad, hi + pad);
     let root = BitMapBackend::new(path, (1200, 700)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
@@ -80,7 +89,7 @@ pub fn learning_curves(
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(80)
-        .build_cartesian_2d(0..episodes, lo..hi * 1.05)?;
+        .build_cartesian_2d(0..episodes, lo..hi)?;
     chart
         .configure_mesh()
         .x_desc("episode")
@@ -88,7 +97,7 @@ pub fn learning_curves(
         .draw()?;
     for (i, curve) in curves.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let raw = curve.rewards.iter().copied().enumerate();
+        let raw = curve.rewards.iter().map(|v| v.clamp(lo, hi)).enumerate();
         chart.draw_series(LineSeries::new(raw, color.mix(0.18)))?;
         let mean = rolling_mean(&curve.rewards, WINDOW).into_iter().enumerate();
         chart
@@ -102,15 +111,17 @@ pub fn learning_curves(
             .draw_series(LineSeries::new(max, color.mix(0.7).stroke_width(1)))?
             .label(format!("{} (max of {WINDOW})", curve.label))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.mix(0.7)));
+        // Each learner's marks in its colour, its labels on their own row.
+        let label_y = hi - (hi - lo) * 0.04 * (i as f64 + 0.5);
         for (episode, text) in &curve.marks {
             chart.draw_series(LineSeries::new(
                 [(*episode, lo), (*episode, hi)],
-                BLACK.mix(0.5),
+                color.mix(0.6),
             ))?;
             chart.draw_series(std::iter::once(Text::new(
                 text.clone(),
-                (*episode, hi),
-                ("sans-serif", 16),
+                (*episode, label_y),
+                ("sans-serif", 14).into_font().color(&color),
             )))?;
         }
     }
