@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use indicatif::MultiProgress;
-use scr_env::{UdpConfig, UdpLink};
+use scr_env::UdpLink;
 use scr_sim::track::Track;
 
 use crate::episode_log::{EpisodeLog, EpisodeRecord};
@@ -157,7 +157,7 @@ pub fn evaluate_run(run: &Path, link: &LinkSpec, track: &str) -> Result<Vec<LapR
             })
             .collect(),
         LinkSpec::Udp(host_port) => {
-            let udp = UdpLink::connect(UdpConfig::resolve(host_port)?)?;
+            let udp = UdpLink::connect(crate::train::udp_config(host_port)?)?;
             let lap = lap_on(label, track, udp, agent.policy()?.as_mut())
                 .with_context(|| format!("evaluation lap against {link}"))?;
             Ok(vec![lap])

@@ -64,7 +64,7 @@ impl Experiment {
                 let track = Track::builtin(&self.track)?;
                 Box::new(SimLink::new(track, SimConfig::default(), Starts::Random))
             }
-            LinkSpec::Udp(host_port) => Box::new(UdpLink::connect(UdpConfig::resolve(host_port)?)?),
+            LinkSpec::Udp(host_port) => Box::new(UdpLink::connect(udp_config(host_port)?)?),
         };
         Ok(RacingEnv::new(link, self.env.clone())?)
     }
@@ -73,6 +73,16 @@ impl Experiment {
     pub fn parallel(&self) -> bool {
         self.link == LinkSpec::Embedded
     }
+}
+
+/// The client settings for the server at `host_port`: scr-env's defaults, but the
+/// identification is repeated every 500 ms rather than 5 ms, since a repeat that arrives
+/// after the server answered is read as the race's first action.
+pub fn udp_config(host_port: &str) -> Result<UdpConfig, scr_env::EnvError> {
+    Ok(UdpConfig {
+        identify_retry: std::time::Duration::from_millis(500),
+        ..UdpConfig::resolve(host_port)?
+    })
 }
 
 /// How far a stage got: written after each of its checkpoints.
