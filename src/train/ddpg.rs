@@ -67,17 +67,20 @@ pub fn train(
         exp.ddpg.clone(),
         &Device::flex(),
     );
-    train_actor(dir, exp, agent, After::NOTHING, on_episode)
+    train_actor(dir, exp, agent, After::NOTHING, on_episode, |_| Ok(()))
 }
 
 /// Runs (or resumes) DDPG for `exp.experiment.episodes` episodes on any actor (ERL passes
-/// a converted genome), logging them after the episodes of earlier stages.
+/// a converted genome), logging them after the episodes of earlier stages; calls
+/// `on_checkpoint` after each checkpoint (ERL writes the actor as a genome there, so an
+/// unfinished run can be evaluated).
 pub fn train_actor<A: Actor>(
     dir: &RunDir,
     exp: &DdpgExperiment,
     mut agent: Ddpg<A>,
     after: After,
     mut on_episode: impl FnMut(&EpisodeRecord),
+    mut on_checkpoint: impl FnMut(&Ddpg<A>) -> Result<()>,
 ) -> Result<Ddpg<A>> {
     let mut progress = match StageProgress::load(dir, STAGE)? {
         Some(progress) => {
@@ -133,6 +136,7 @@ pub fn train_actor<A: Actor>(
             agent.save(dir.file(CHECKPOINT), true)?;
             progress.episodes_done = done;
             progress.save(dir, STAGE, started)?;
+            on_checkpoint(&agent)?;
         }
     }
     Ok(agent)

@@ -6,7 +6,8 @@
 //! The stages reuse the NEAT and DDPG trainers (parallel genome evaluation, checkpoints,
 //! resume) in one run directory; what this module adds is the conversion in between and
 //! the files that show it: `actor.txt` and `actor.dot` (the thesis's Figure 21) and, at
-//! the end, `trained-genome.json`, the trained actor written back as a genome.
+//! every DDPG checkpoint, `trained-genome.json`, the trained actor written back as a
+//! genome (so `erl-racing eval` can drive an unfinished run).
 
 use anyhow::{Context, Result};
 use burn::tensor::Device;
@@ -125,17 +126,22 @@ pub fn train(
         episodes: neat_done.episodes_done,
         wall_clock_s: neat_done.wall_clock_s,
     };
+    let write_trained = |agent: &Ddpg<GenomeActor>| -> Result<()> {
+        let trained = agent
+            .actor()
+            .to_genome()
+            .context("cannot write the trained actor back as a genome")?;
+        genome_file::write(&dir.file("trained-genome.json"), &trained)?;
+        Ok(())
+    };
     let agent = train_actor(
         dir,
         &exp.ddpg_stage(neat_done.episodes_done),
         Ddpg::new(actor, exp.ddpg.clone()),
         after,
         on_episode,
+        write_trained,
     )?;
-    let trained = agent
-        .actor()
-        .to_genome()
-        .context("cannot write the trained actor back as a genome")?;
-    genome_file::write(&dir.file("trained-genome.json"), &trained)?;
+    write_trained(&agent)?;
     Ok(ErlResult { evolved, agent })
 }
