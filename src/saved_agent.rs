@@ -111,16 +111,17 @@ impl SavedAgent {
 
     /// The agent's name in tables: `NEAT`, `DDPG`, `ERL`, `ERL-iter`.
     pub fn label(&self) -> &'static str {
-        match self {
-            Self::Neat { .. } => "NEAT",
-            Self::Ddpg(_) => "DDPG",
+        label_of(match self {
+            Self::Neat { .. } => "neat",
+            Self::Ddpg(_) => "ddpg",
             Self::Erl {
                 iterative: false, ..
-            } => "ERL",
+            } => "erl",
             Self::Erl {
                 iterative: true, ..
-            } => "ERL-iter",
-        }
+            } => "erl-iterative",
+        })
+        .unwrap_or("?")
     }
 
     /// A fresh policy that drives like the agent.
@@ -134,20 +135,25 @@ impl SavedAgent {
 }
 
 /// The table label of a run's algorithm as its manifest names it (`erl` → `ERL`).
-pub fn label_of(algorithm: &str) -> String {
-    match algorithm {
-        "neat" => "NEAT".to_owned(),
-        "ddpg" => "DDPG".to_owned(),
-        "erl" => "ERL".to_owned(),
-        "erl-iterative" => "ERL-iter".to_owned(),
-        other => other.to_owned(),
-    }
+pub fn label_of(algorithm: &str) -> Option<&'static str> {
+    LABELS
+        .iter()
+        .find(|(name, _)| *name == algorithm)
+        .map(|&(_, label)| label)
 }
+
+/// Manifest algorithm names and their table labels.
+const LABELS: [(&str, &str); 4] = [
+    ("neat", "NEAT"),
+    ("ddpg", "DDPG"),
+    ("erl", "ERL"),
+    ("erl-iterative", "ERL-iter"),
+];
 
 /// The table label of the run in `dir`, from its manifest.
 pub fn run_label(dir: &Path) -> Result<String> {
     let (manifest, _): (_, toml::Value) = RunDir::read(dir)?;
-    Ok(label_of(&manifest.algorithm))
+    Ok(label_of(&manifest.algorithm).map_or(manifest.algorithm, str::to_owned))
 }
 
 /// Any frozen actor as a policy.

@@ -108,7 +108,7 @@ pub fn train(
 ) -> Result<ErlResult> {
     let neat = exp.neat_stage()?;
     let evolved = crate::train::neat::train(dir, &neat, &mut on_episode)?;
-    let neat_done = StageProgress::load(dir, "neat")?
+    let neat_done = StageProgress::load(dir, crate::train::neat::STAGE)?
         .context("the NEAT stage finished without writing its progress")?;
     let config = Config::from_str(&exp.neat_ini)?;
     let actor = GenomeActor::from_genome(&evolved, &config.genome, exp.convert, &Device::flex())

@@ -35,7 +35,8 @@ impl NeatExperiment {
     }
 }
 
-const STAGE: &str = "neat";
+/// The stage's name: its rows' phase, `checkpoint.neat`, `progress-neat.toml`.
+pub(crate) const STAGE: &str = "neat";
 const CHECKPOINT: &str = "checkpoint.neat";
 
 /// Runs (or resumes) NEAT in `dir`; calls `on_episode` for every logged episode; returns
@@ -104,7 +105,7 @@ pub fn train(
             return Err(e.context("a NEAT episode failed"));
         }
         for (episode, stats) in &finished {
-            let row = record(*episode, "neat", stats, started, progress.wall_clock_s);
+            let row = record(*episode, STAGE, stats, started, progress.wall_clock_s);
             log.append(&row)?;
             on_episode(&row);
         }
