@@ -214,6 +214,10 @@ fn late_answers_are_counted_from_curlaptime_jumps_and_stale_frames_skipped() {
         // Answer only after the client has looked at its queue.
         done.recv().unwrap();
         server.send_frame(&frame_at(1.062, 50.0, 3.0));
+        // Stay bound until the client's next action arrives: an action sent to a closed
+        // port comes back as ICMP "port unreachable", which Linux reports on the client's
+        // next receive before the frame already queued (a flaky ConnectionRefused).
+        server.recv_action();
     });
     env.reset(0).unwrap();
     policy_is_slow.send(()).unwrap();
