@@ -1,7 +1,7 @@
 //! The DDPG agent: acting, storing transitions and one update, top to bottom.
 
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor, TensorData};
 use rand_chacha::ChaCha8Rng;
 
@@ -10,6 +10,7 @@ use crate::config::DdpgConfig;
 use crate::critic::Critic;
 use crate::error::{DdpgError, Divergence};
 use crate::finite::first_non_finite;
+use crate::fused_adam::FusedAdam;
 use crate::noise::OuNoise;
 use crate::replay::{Batch, ReplayBuffer, Transition};
 use crate::rng::{seeded, stream};
@@ -57,9 +58,10 @@ impl std::fmt::Debug for OptimizerSlot {
     }
 }
 
-/// Adam as PyTorch and stable-baselines3 configure it (ε = 1e-8; burn's default is 1e-5).
+/// Adam as PyTorch and stable-baselines3 configure it (ε = 1e-8; burn's default is 1e-5),
+/// fused: burn's arithmetic in one pass per parameter.
 pub(crate) fn adam() -> ModuleOptimizer {
-    AdamConfig::new().with_epsilon(1e-8).init()
+    FusedAdam::new(0.9, 0.999, 1e-8).init()
 }
 
 impl Ddpg<MlpActor> {

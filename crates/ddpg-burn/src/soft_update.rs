@@ -2,12 +2,14 @@
 //!
 //! burn 0.22 has no helper for this. A target made by cloning the online module keeps the
 //! online [`ParamId`]s, so a visitor collects the online tensors by id and a mapper blends
-//! each target tensor with its namesake. Any module works, whatever its layers.
+//! each target tensor with its namesake. Any module works, whatever its layers. The blend
+//! is one loop over host memory per parameter (three tensor operations each cost a pass and
+//! an allocation), with the arithmetic of `θ' + τ(θ − θ')` in that order.
 
 use std::collections::HashMap;
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
-use burn::tensor::Tensor;
+use burn::tensor::{Tensor, TensorData};
 
 /// Blend `target` towards `online` by `tau`; parameters without an online twin are kept.
 ///
@@ -28,19 +30,18 @@ pub fn detached_copy<M: Module>(online: &M) -> M {
 
 #[derive(Default)]
 struct Collect {
-    tensors: HashMap<ParamId, Tensor<1>>,
+    tensors: HashMap<ParamId, TensorData>,
 }
 
 impl ModuleVisitor for Collect {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         let t = param.val().without_autodiff();
-        let n = t.shape().num_elements();
-        self.tensors.insert(param.id, t.reshape([n]));
+        self.tensors.insert(param.id, t.into_data());
     }
 }
 
 struct Blend {
-    online: HashMap<ParamId, Tensor<1>>,
+    online: HashMap<ParamId, TensorData>,
     tau: f32,
 }
 
@@ -51,9 +52,18 @@ impl ModuleMapper for Blend {
         };
         let tau = self.tau;
         param.map(|target| {
-            let online: Tensor<D> = online.reshape(target.shape());
-            // θ' + τ(θ − θ'): three tensor operations per parameter.
-            target.clone() + (online - target).mul_scalar(tau)
+            let device = target.device();
+            let mut blended = target.clone().into_data();
+            let (Ok(t), Ok(o)) = (blended.as_mut_slice::<f32>(), online.as_slice::<f32>()) else {
+                // Not f32 (or unaligned bytes): the same blend as tensor operations.
+                let online = Tensor::<D>::from_data(online.convert_dtype(target.dtype()), &device);
+                return target.clone() + (online.reshape(target.shape()) - target).mul_scalar(tau);
+            };
+            assert_eq!(t.len(), o.len(), "target and online parameter sizes differ");
+            for (t, &o) in t.iter_mut().zip(o) {
+                *t += (o - *t) * tau;
+            }
+            Tensor::from_data(blended, &device)
         })
     }
 }
@@ -97,6 +107,8 @@ mod tests {
         let after = flat(&blended);
         assert_eq!(after.len(), before.len());
         for ((a, b), o) in after.iter().zip(&before).zip(&theta) {
+            // Exactly the tensor formula θ' + τ(θ − θ') in f32.
+            assert_eq!(a.to_bits(), (b + (o - b) * 0.25).to_bits());
             assert!((a - (0.25 * o + 0.75 * b)).abs() < 1e-6);
         }
         assert_eq!(blended.act_dim(), 2);

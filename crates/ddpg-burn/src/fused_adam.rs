@@ -1,0 +1,271 @@
+//! Adam in one pass over each parameter, on the host.
+//!
+//! burn's [`Adam`] spends about fifteen tensor operations per parameter per step, each a
+//! full pass over memory with its own allocation; on a CPU that cost more than the matrix
+//! products of a DDPG update. [`FusedAdam`] does the same arithmetic in one loop over the
+//! parameter, its gradient and both moments, in the same order of floating-point
+//! operations, so it gives burn's results bit for bit (a test holds it to that). Its
+//! per-parameter state *is* burn's [`AdamState`], so checkpoints written with either
+//! optimizer load into the other. Tensors that are not `f32` go to burn's own Adam.
+
+use burn::optim::{
+    Adam, AdamConfig, AdamState, AdaptiveMomentumState, LearningRate, ModuleOptimizer, Optimizer,
+};
+use burn::tensor::{DType, Device, Tensor, TensorData};
+
+/// Adam (Kingma & Ba 2015, burn's formulation, no AMSGrad or weight decay) fused per
+/// parameter.
+#[derive(Clone)]
+pub struct FusedAdam {
+    beta_1: f32,
+    beta_2: f32,
+    epsilon: f32,
+    /// burn's Adam with the same settings, for tensors that are not `f32`.
+    reference: Adam,
+}
+
+impl std::fmt::Debug for FusedAdam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FusedAdam")
+            .field("beta_1", &self.beta_1)
+            .field("beta_2", &self.beta_2)
+            .field("epsilon", &self.epsilon)
+            .finish_non_exhaustive()
+    }
+}
+
+impl FusedAdam {
+    /// β₁, β₂ and ε as in [`AdamConfig`].
+    pub fn new(beta_1: f32, beta_2: f32, epsilon: f32) -> Self {
+        let reference = AdamConfig::new()
+            .with_beta_1(beta_1)
+            .with_beta_2(beta_2)
+            .with_epsilon(epsilon)
+            .build();
+        Self {
+            beta_1,
+            beta_2,
+            epsilon,
+            reference,
+        }
+    }
+
+    /// A whole-module optimizer, like [`AdamConfig::init`].
+    pub fn init(self) -> ModuleOptimizer {
+        ModuleOptimizer::from(self)
+    }
+}
+
+impl Optimizer for FusedAdam {
+    type State<const D: usize> = AdamState<D>;
+
+    fn step<const D: usize>(
+        &self,
+        lr: LearningRate,
+        tensor: Tensor<D>,
+        grad: Tensor<D>,
+        state: Option<Self::State<D>>,
+    ) -> (Tensor<D>, Option<Self::State<D>>) {
+        let device = tensor.device();
+        let time = state.as_ref().map_or(0, |s| s.momentum.time) + 1;
+        let all_f32 = [Some(&tensor), Some(&grad)]
+            .into_iter()
+            .chain(
+                state
+                    .iter()
+                    .flat_map(|s| [Some(&s.momentum.moment_1), Some(&s.momentum.moment_2)]),
+            )
+            .flatten()
+            .all(|t| t.dtype() == DType::F32);
+        if !all_f32 {
+            // burn's Adam does the same step with tensor operations.
+            return self.reference.step(lr, tensor, grad, state);
+        }
+        // Consumed, not cloned: a buffer nobody else holds is taken without a copy.
+        let mut param = f32_buffer(tensor.into_data());
+        let grad = f32_buffer(grad.into_data());
+        let (mut m, mut v) = match state {
+            Some(s) => (
+                f32_buffer(s.momentum.moment_1.into_data()),
+                f32_buffer(s.momentum.moment_2.into_data()),
+            ),
+            None => {
+                let zeros =
+                    || TensorData::new(vec![0.0f32; param.num_elements()], param.shape().clone());
+                (zeros(), zeros())
+            }
+        };
+        fused_step(
+            self,
+            lr as f32,
+            time,
+            slice(&mut param),
+            slice_ref(&grad),
+            slice(&mut m),
+            slice(&mut v),
+        );
+        let back = |d: TensorData| Tensor::<D>::from_data(d, &device);
+        let state = AdamState::new(AdaptiveMomentumState::new(time, back(m), back(v)));
+        (back(param), Some(state))
+    }
+
+    fn to_device<const D: usize>(state: Self::State<D>, device: &Device) -> Self::State<D> {
+        Adam::to_device(state, device)
+    }
+}
+
+/// An `f32` buffer that can be viewed as a slice: `data` itself, or re-packed if its bytes
+/// are not aligned for `f32` (possible for bytes read back from a file).
+fn f32_buffer(data: TensorData) -> TensorData {
+    if data.as_slice::<f32>().is_ok() {
+        return data;
+    }
+    let values = data
+        .as_bytes()
+        .chunks_exact(4)
+        .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
+        .collect::<Vec<f32>>();
+    TensorData::new(values, data.shape().clone())
+}
+
+fn slice(data: &mut TensorData) -> &mut [f32] {
+    data.as_mut_slice()
+        .expect("an f32 buffer checked by f32_buffer")
+}
+
+fn slice_ref(data: &TensorData) -> &[f32] {
+    data.as_slice()
+        .expect("an f32 buffer checked by f32_buffer")
+}
+
+/// One Adam step at iteration `time` (1-based), updating the parameter and both moments
+/// in place.
+///
+/// The operations and their order are burn's (`adam.rs`): `m ← β₁m + (1−β₁)g`,
+/// `v ← β₂v + (1−β₂)g²`, `θ ← θ − lr·(m·c)/(√v + ε·√(1−β₂ᵗ))` with
+/// `c = √(1−β₂ᵗ)/(1−β₁ᵗ)`; on the first step burn starts from `m = (1−β₁)g`,
+/// `v = (1−β₂)g²` rather than blending zeros, which the first branch repeats.
+fn fused_step(
+    adam: &FusedAdam,
+    lr: f32,
+    time: usize,
+    param: &mut [f32],
+    grad: &[f32],
+    m: &mut [f32],
+    v: &mut [f32],
+) {
+    let n = param.len();
+    assert!(
+        grad.len() == n && m.len() == n && v.len() == n,
+        "Adam buffers of one parameter differ in length"
+    );
+    let (b1, b2) = (adam.beta_1, adam.beta_2);
+    let (f1, f2) = (1.0 - b1, 1.0 - b2);
+    let t = i32::try_from(time).unwrap_or(i32::MAX);
+    let bias_correction2_sqrt = (1.0 - b2.powi(t)).sqrt();
+    let combined_factor = bias_correction2_sqrt / (1.0 - b1.powi(t));
+    let eps = adam.epsilon * bias_correction2_sqrt;
+    let first = time == 1;
+    for i in 0..n {
+        let g = grad[i];
+        let (mi, vi) = if first {
+            (g * f1, (g * g) * f2)
+        } else {
+            (m[i] * b1 + g * f1, v[i] * b2 + (g * g) * f2)
+        };
+        m[i] = mi;
+        v[i] = vi;
+        param[i] -= ((mi * combined_factor) / (vi.sqrt() + eps)) * lr;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::module::{Module, ModuleVisitor, Param};
+    use burn::optim::GradientsParams;
+
+    use crate::actor::{Actor, MlpActor};
+    use crate::rng::seeded;
+
+    fn flat<M: Module>(m: &M) -> Vec<u32> {
+        #[derive(Default)]
+        struct All(Vec<u32>);
+        impl ModuleVisitor for All {
+            fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+                let v = p.val().into_data().try_into_vec::<f32>().unwrap();
+                self.0.extend(v.iter().map(|x| x.to_bits()));
+            }
+        }
+        let mut all = All::default();
+        m.visit(&mut all);
+        all.0
+    }
+
+    fn actor() -> MlpActor {
+        MlpActor::new(3, [16, 8], 2, &mut seeded(4, 0), &Device::flex().autodiff())
+    }
+
+    /// `steps` steps (numbered from `from`) of a regression loss on an MLP.
+    fn train(
+        mut actor: MlpActor,
+        optim: &mut ModuleOptimizer,
+        from: usize,
+        steps: usize,
+    ) -> MlpActor {
+        let device = Device::flex().autodiff();
+        let x: Vec<f32> = (0..15).map(|i| (i as f32 * 0.7).sin()).collect();
+        for step in from..from + steps {
+            let obs = Tensor::<2>::from_data(TensorData::new(x.clone(), [5, 3]), &device);
+            let target = (step as f32 * 0.1).cos();
+            let loss = actor.forward(obs).sub_scalar(target).square().mean();
+            let grads = GradientsParams::from_grads(loss.backward(), &actor);
+            actor = optim.step(1e-2, actor, grads);
+        }
+        actor
+    }
+
+    fn burns_adam() -> ModuleOptimizer {
+        AdamConfig::new().with_epsilon(1e-8).init()
+    }
+
+    fn fused() -> ModuleOptimizer {
+        FusedAdam::new(0.9, 0.999, 1e-8).init()
+    }
+
+    fn differing(a: &MlpActor, b: &MlpActor) -> usize {
+        let (a, b) = (flat(a), flat(b));
+        assert_eq!(a.len(), b.len());
+        a.iter().zip(&b).filter(|(x, y)| x != y).count()
+    }
+
+    #[test]
+    fn gives_burns_adam_bit_for_bit() {
+        let a = train(actor(), &mut burns_adam(), 0, 10);
+        let b = train(actor(), &mut fused(), 0, 10);
+        assert_eq!(differing(&a, &b), 0);
+        // The comparison can fail: one step fewer leaves parameters elsewhere.
+        let c = train(actor(), &mut burns_adam(), 0, 9);
+        assert!(differing(&a, &c) > 0);
+    }
+
+    #[test]
+    fn its_state_carries_over_to_burns_adam_and_back() {
+        let mut optim = fused();
+        let half = train(actor(), &mut optim, 0, 5);
+        let bytes = optim.into_bytes().unwrap();
+        let mut straight = fused().from_bytes(bytes.clone()).unwrap();
+        let straight = train(half.clone(), &mut straight, 5, 5);
+
+        // Fused state → burn's Adam for five steps → fused again for five.
+        let mut as_burn = burns_adam()
+            .from_bytes(bytes)
+            .expect("burn's Adam reads FusedAdam's state");
+        let three_quarters = train(half, &mut as_burn, 5, 3);
+        let mut back = fused()
+            .from_bytes(as_burn.into_bytes().unwrap())
+            .expect("FusedAdam reads burn's state");
+        let round_trip = train(three_quarters, &mut back, 8, 2);
+        assert_eq!(differing(&straight, &round_trip), 0);
+    }
+}
