@@ -4,7 +4,8 @@
 //! full pass over memory with its own allocation; on a CPU that cost more than the matrix
 //! products of a DDPG update. [`FusedAdam`] does the same arithmetic in one loop over the
 //! parameter, its gradient and both moments, in the same order of floating-point
-//! operations, so it gives burn's results bit for bit (a test holds it to that). Its
+//! operations, so it gives burn's results bit for bit (a test holds it to that) except
+//! that a moment that would be subnormal is stored as zero (see [`flush_subnormal`]). Its
 //! per-parameter state *is* burn's [`AdamState`], so checkpoints written with either
 //! optimizer load into the other. Tensors that are not `f32` go to burn's own Adam.
 
@@ -138,13 +139,25 @@ fn slice_ref(data: &TensorData) -> &[f32] {
         .expect("an f32 buffer checked by f32_buffer")
 }
 
+/// Zero for a subnormal `x` (|x| < 1.2·10⁻³⁸), else `x`.
+///
+/// A weight whose gradient stays zero (a dead ReLU) has moments that decay geometrically
+/// into the subnormal range, where x86 arithmetic takes a microcode assist per operation:
+/// in a DDPG run on the racing task that made this loop cost more than the rest of the
+/// update. A moment that small moves its weight by less than 10⁻³⁰.
+#[inline]
+fn flush_subnormal(x: f32) -> f32 {
+    if x.abs() < f32::MIN_POSITIVE { 0.0 } else { x }
+}
+
 /// One Adam step at iteration `time` (1-based), updating the parameter and both moments
 /// in place.
 ///
 /// The operations and their order are burn's (`adam.rs`): `m ← β₁m + (1−β₁)g`,
 /// `v ← β₂v + (1−β₂)g²`, `θ ← θ − lr·(m·c)/(√v + ε·√(1−β₂ᵗ))` with
 /// `c = √(1−β₂ᵗ)/(1−β₁ᵗ)`; on the first step burn starts from `m = (1−β₁)g`,
-/// `v = (1−β₂)g²` rather than blending zeros, which the first branch repeats.
+/// `v = (1−β₂)g²` rather than blending zeros, which the first branch repeats. The one
+/// departure: moments that would be subnormal are stored as zero ([`flush_subnormal`]).
 fn fused_step(
     adam: &FusedAdam,
     lr: f32,
@@ -165,17 +178,20 @@ fn fused_step(
     let bias_correction2_sqrt = (1.0 - b2.powi(t)).sqrt();
     let combined_factor = bias_correction2_sqrt / (1.0 - b1.powi(t));
     let eps = adam.epsilon * bias_correction2_sqrt;
-    let first = time == 1;
-    for i in 0..n {
-        let g = grad[i];
-        let (mi, vi) = if first {
+    let moments = param
+        .iter_mut()
+        .zip(grad)
+        .zip(m.iter_mut().zip(v.iter_mut()));
+    for ((p, &g), (m, v)) in moments {
+        let (mi, vi) = if time == 1 {
             (g * f1, (g * g) * f2)
         } else {
-            (m[i] * b1 + g * f1, v[i] * b2 + (g * g) * f2)
+            (*m * b1 + g * f1, *v * b2 + (g * g) * f2)
         };
-        m[i] = mi;
-        v[i] = vi;
-        param[i] -= ((mi * combined_factor) / (vi.sqrt() + eps)) * lr;
+        let (mi, vi) = (flush_subnormal(mi), flush_subnormal(vi));
+        *m = mi;
+        *v = vi;
+        *p -= ((mi * combined_factor) / (vi.sqrt() + eps)) * lr;
     }
 }
 
@@ -267,5 +283,19 @@ mod tests {
             .expect("FusedAdam reads burn's state");
         let round_trip = train(three_quarters, &mut back, 8, 2);
         assert_eq!(differing(&straight, &round_trip), 0);
+    }
+
+    #[test]
+    fn moments_that_would_be_subnormal_become_zero() {
+        let adam = FusedAdam::new(0.9, 0.999, 1e-8);
+        // A weight whose gradient has stopped: its moments decay by β each step.
+        let (mut p, mut m, mut v) = ([0.5f32], [f32::MIN_POSITIVE], [f32::MIN_POSITIVE]);
+        fused_step(&adam, 1e-3, 900, &mut p, &[0.0], &mut m, &mut v);
+        assert_eq!((m[0].to_bits(), v[0].to_bits()), (0, 0));
+        assert_eq!(p[0], 0.5);
+        // Normal moments keep burn's arithmetic.
+        let (mut m, mut v) = ([1.0f32], [1.0f32]);
+        fused_step(&adam, 1e-3, 900, &mut p, &[0.0], &mut m, &mut v);
+        assert_eq!((m[0], v[0]), (0.9, 0.999));
     }
 }
