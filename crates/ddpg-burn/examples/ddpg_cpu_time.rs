@@ -4,10 +4,11 @@
 
 use std::hint::black_box;
 
+use burn::optim::{AdamConfig, AdamState, AdaptiveMomentumState, Optimizer};
 use burn::tensor::{Tensor, TensorData};
 use ddpg_burn::{
-    Actor, Backend, Ddpg, DdpgConfig, FrozenActor, MlpActor, THESIS_TEXT_BATCH_SIZE, Transition,
-    seeded,
+    Actor, Backend, Ddpg, DdpgConfig, FrozenActor, FusedAdam, MlpActor, THESIS_TEXT_BATCH_SIZE,
+    Transition, seeded,
 };
 use rand::RngExt;
 
@@ -101,4 +102,55 @@ fn main() {
         black_box(out);
     });
     println!("actor batch 1, FrozenMlp | {us:.2}");
+    adam_steps();
+}
+
+/// One optimizer step on the 150×300 weight matrix: burn's Adam against [`FusedAdam`],
+/// with ordinary moments and with moments decaying into the subnormal range (weights whose
+/// gradient is zero, as behind a dead ReLU: their second moment stays subnormal for
+/// thousands of steps under burn's Adam; `FusedAdam` stores it as zero).
+fn adam_steps() {
+    let device = Backend::Flex.device();
+    let n = 150 * 300;
+    let mut rng = seeded(7, 0);
+    let mut v = |scale: f32| -> Tensor<2> {
+        let values = (0..n)
+            .map(|_| rng.random_range(-1.0..1.0f32) * scale)
+            .collect();
+        Tensor::from_data(TensorData::new(values, [150, 300]), &device)
+    };
+    let (param, grad) = (v(0.1), v(1e-3));
+    let moments = (v(1e-3), v(1e-6).abs());
+    let zero_grad = grad.zeros_like();
+    let subnormal = (
+        moments.0.ones_like().mul_scalar(f32::MIN_POSITIVE),
+        moments.1.ones_like().mul_scalar(f32::MIN_POSITIVE),
+    );
+    let burn_adam = AdamConfig::new().with_epsilon(1e-8).build();
+    let fused = FusedAdam::new(0.9, 0.999, 1e-8);
+    let cases = [
+        ("ordinary moments", &grad, &moments),
+        ("subnormal moments, zero gradient", &zero_grad, &subnormal),
+    ];
+    for (what, grad, (m, v)) in cases {
+        // Each step continues from the state the previous one left, as in training.
+        let start = AdamState::new(AdaptiveMomentumState::new(900, m.clone(), v.clone()));
+        let mut state = Some(start.clone());
+        let burn_us = median_cpu_us(11, 50, || {
+            let (p, s) = burn_adam.step(1e-3, param.clone(), grad.clone(), state.take());
+            state = s;
+            black_box(p);
+        });
+        let mut state = Some(start);
+        let fused_us = median_cpu_us(11, 50, || {
+            let (p, s) = fused.step(1e-3, param.clone(), grad.clone(), state.take());
+            state = s;
+            black_box(p);
+        });
+        println!("Adam step, 150×300 weights, {what}: burn Adam | {burn_us:.1}");
+        println!(
+            "Adam step, 150×300 weights, {what}: FusedAdam | {fused_us:.1} ({:.2}× burn)",
+            fused_us / burn_us
+        );
+    }
 }
