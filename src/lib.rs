@@ -8,6 +8,7 @@
 //! - [`run_dir`]: a run's directory: config, manifest, log, checkpoints, results.
 //! - [`saved_agent`]: a trained agent read back from its run directory.
 //! - [`evaluate`]: the thesis's evaluation lap on each track.
+//! - [`selection`]: a selection lap at every checkpoint; the fastest names the best agent.
 //! - [`policy`]: what drives the car (a genome's network, an actor, a closure).
 //! - [`genome_file`]: genomes as JSON files (`best-genome.json`).
 //! - [`link`]: where a run drives (`embedded` or `udp://HOST:PORT`).
@@ -30,4 +31,5 @@ pub mod racing_task;
 pub mod run;
 pub mod run_dir;
 pub mod saved_agent;
+pub mod selection;
 pub mod train;

@@ -16,7 +16,7 @@ use erl_racing::laptimes::{self, format_lap_time, markdown_table};
 use erl_racing::link::LinkSpec;
 use erl_racing::plot::learning_curves;
 use erl_racing::run::{self, RunArgs};
-use erl_racing::saved_agent::run_label;
+use erl_racing::saved_agent::{Pick, run_label};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -63,6 +63,10 @@ enum Command {
         /// Also write laptimes.md and laptimes.csv into this directory.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Drive the agent of the last checkpoint, not the run's best (the agent of its
+        /// fastest selection lap on the training track, which is the default).
+        #[arg(long)]
+        last: bool,
     },
     /// Draw the learning curves of one or more run directories on one chart.
     Plot {
@@ -167,8 +171,10 @@ fn run(cli: Cli) -> Result<()> {
             link,
             track,
             out,
+            last,
         } => {
-            let laps = run::evaluate_run(&agent, &link, &track)?;
+            let pick = if last { Pick::Last } else { Pick::Best };
+            let laps = run::evaluate_run(&agent, pick, &link, &track)?;
             if let Some(out) = out {
                 std::fs::create_dir_all(&out)
                     .with_context(|| format!("cannot create {}", out.display()))?;

@@ -16,7 +16,7 @@ use crate::link::LinkSpec;
 use crate::plot::{Curve, learning_curves};
 use crate::progress::TrainingProgress;
 use crate::run_dir::RunDir;
-use crate::saved_agent::{SavedAgent, run_label};
+use crate::saved_agent::{Pick, SavedAgent, run_label};
 use crate::train::ddpg::DdpgExperiment;
 use crate::train::erl::ErlExperiment;
 use crate::train::iterative::IterativeExperiment;
@@ -143,10 +143,16 @@ pub fn erl_iterative(args: &RunArgs) -> Result<Trained> {
     finish(&mut dir)
 }
 
-/// Evaluates the agent saved in `run`: on the embedded simulator, one lap of each of the
-/// thesis's tracks; over UDP, one lap of the server's track (named `track` in the table).
-pub fn evaluate_run(run: &Path, link: &LinkSpec, track: &str) -> Result<Vec<LapResult>> {
-    let agent = SavedAgent::open(run)?;
+/// Evaluates the agent `pick` names of the run in `run`: on the embedded simulator, one
+/// lap of each of the thesis's tracks; over UDP, one lap of the server's track (named
+/// `track` in the table).
+pub fn evaluate_run(
+    run: &Path,
+    pick: Pick,
+    link: &LinkSpec,
+    track: &str,
+) -> Result<Vec<LapResult>> {
+    let agent = SavedAgent::open_pick(run, pick)?;
     let label = agent.label();
     match link {
         LinkSpec::Embedded => THESIS_TRACKS
@@ -181,7 +187,7 @@ pub fn curve(label: &str, rows: &[EpisodeRecord]) -> Curve {
 }
 
 fn finish(dir: &mut RunDir) -> Result<Trained> {
-    let laps = evaluate_run(dir.path(), &LinkSpec::Embedded, "")?;
+    let laps = evaluate_run(dir.path(), Pick::Best, &LinkSpec::Embedded, "")?;
     laptimes::write(dir.path(), &laps)
         .with_context(|| format!("cannot write the lap times in {}", dir.path().display()))?;
     let label = run_label(dir.path())?;

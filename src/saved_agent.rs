@@ -4,6 +4,8 @@
 //! What is read depends on the run's algorithm (its manifest): NEAT's `best-genome.json`,
 //! DDPG's `checkpoint.ddpg`, ERL's `trained-genome.json` (the trained actor written back
 //! as a genome; the conversion is exact, so converting it again gives the same actor).
+//! For DDPG and ERL, [`Pick::Best`] takes the agent of the run's fastest selection lap
+//! (`best.ddpg`, `best-trained-genome.json`; see [`crate::selection`]) when there is one.
 
 use std::path::Path;
 
@@ -16,8 +18,8 @@ use neat_core::{Config, Genome};
 use crate::genome_file;
 use crate::policy::{NetworkPolicy, Policy};
 use crate::run_dir::RunDir;
-use crate::train::ddpg::DdpgExperiment;
-use crate::train::erl::ErlExperiment;
+use crate::train::ddpg::{BEST, DdpgExperiment};
+use crate::train::erl::{BEST_TRAINED, ErlExperiment, TRAINED};
 use crate::train::iterative::IterativeExperiment;
 use crate::train::neat::NeatExperiment;
 
@@ -42,9 +44,28 @@ pub enum SavedAgent {
     },
 }
 
+/// Which of a run's agents to read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Pick {
+    /// The agent of the fastest selection lap, or the last one if no lap was finished.
+    #[default]
+    Best,
+    /// The agent at the last checkpoint.
+    Last,
+}
+
 impl SavedAgent {
-    /// Reads the agent of the run in `dir`.
+    /// Reads the best agent of the run in `dir` ([`Pick::Best`]).
     pub fn open(dir: &Path) -> Result<Self> {
+        Self::open_pick(dir, Pick::Best)
+    }
+
+    /// Reads the agent `pick` names of the run in `dir`.
+    pub fn open_pick(dir: &Path, pick: Pick) -> Result<Self> {
+        let chosen = |best: &str, last: &str| match pick {
+            Pick::Best if dir.join(best).exists() => dir.join(best),
+            _ => dir.join(last),
+        };
         let (manifest, _): (_, toml::Value) = RunDir::read(dir)?;
         let in_run = |what: &str| format!("{} (run {})", what, dir.display());
         match manifest.algorithm.as_str() {
@@ -67,17 +88,27 @@ impl SavedAgent {
                     &Device::flex(),
                 );
                 agent
-                    .load(dir.join("checkpoint.ddpg"))
+                    .load(chosen(BEST, "checkpoint.ddpg"))
                     .context(in_run("cannot load the DDPG checkpoint"))?;
                 Ok(Self::Ddpg(MlpActor::freeze(agent.actor())))
             }
             "erl" => {
                 let (_, exp): (_, ErlExperiment) = RunDir::read(dir)?;
-                Self::erl(dir, &exp.neat_ini, exp.convert, false)
+                Self::erl(
+                    &chosen(BEST_TRAINED, TRAINED),
+                    &exp.neat_ini,
+                    exp.convert,
+                    false,
+                )
             }
             "erl-iterative" => {
                 let (_, exp): (_, IterativeExperiment) = RunDir::read(dir)?;
-                Self::erl(dir, &exp.neat_ini, exp.convert, true)
+                Self::erl(
+                    &chosen(BEST_TRAINED, TRAINED),
+                    &exp.neat_ini,
+                    exp.convert,
+                    true,
+                )
             }
             other => bail!(
                 "{}: unknown algorithm {other:?} in manifest.toml (expected neat, ddpg, erl or erl-iterative)",
@@ -87,15 +118,14 @@ impl SavedAgent {
     }
 
     fn erl(
-        dir: &Path,
+        path: &Path,
         neat_ini: &str,
         convert: erl_bridge::ConvertOptions,
         iterative: bool,
     ) -> Result<Self> {
         let config = Config::from_str(neat_ini)
-            .with_context(|| format!("the NEAT config of run {}", dir.display()))?;
-        let path = dir.join("trained-genome.json");
-        let genome = genome_file::read(&path).with_context(|| {
+            .with_context(|| format!("the NEAT config of the run of {}", path.display()))?;
+        let genome = genome_file::read(path).with_context(|| {
             format!(
                 "the run has not finished training (no usable {})",
                 path.display()

@@ -7,7 +7,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use ddpg_burn::FrozenActor;
 use erl_racing::episode_log::{EpisodeLog, EpisodeRecord};
 use erl_racing::run_dir::RunDir;
-use erl_racing::saved_agent::SavedAgent;
+use erl_racing::saved_agent::{Pick, SavedAgent};
+use erl_racing::selection::EVALUATIONS;
 use erl_racing::train::erl::{ErlExperiment, train};
 use erl_racing::train::iterative::{self, IterativeExperiment};
 
@@ -63,7 +64,7 @@ fn erl_logs_both_stages_and_an_interrupted_run_resumes_to_the_same_run() {
     );
 
     // The saved agent drives exactly as the trained actor does.
-    let saved = SavedAgent::open(&whole).unwrap();
+    let saved = SavedAgent::open_pick(&whole, Pick::Last).unwrap();
     assert_eq!(saved.label(), "ERL");
     let mut policy = saved.policy().unwrap();
     let mut trained = result.agent.actor().to_frozen();
@@ -95,6 +96,18 @@ fn erl_logs_both_stages_and_an_interrupted_run_resumes_to_the_same_run() {
     );
     let resumed = EpisodeLog::read(&dir.file("episodes.csv")).unwrap();
     assert_eq!(without_clock(&resumed), without_clock(&rows));
+
+    // A selection lap at every DDPG checkpoint (30 NEAT episodes + 10, 20, 30), the same
+    // laps in the resumed run: the laps read the agent and change nothing.
+    let laps = |run: &std::path::Path| std::fs::read_to_string(run.join(EVALUATIONS)).unwrap();
+    let whole_laps = laps(&whole);
+    let episodes: Vec<&str> = whole_laps
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(episodes, ["40", "50", "60"], "{whole_laps}");
+    assert_eq!(laps(&broken), whole_laps);
 }
 
 #[test]
@@ -125,6 +138,15 @@ fn iterative_erl_runs_its_rounds_and_a_finished_run_resumes_to_nothing() {
         assert!(dir.file(&format!("round-{r}-trained.json")).exists());
     }
     assert_eq!(SavedAgent::open(&path).unwrap().label(), "ERL-iter");
+    // One selection lap per round, logged after the round's episodes.
+    let laps = std::fs::read_to_string(dir.file(EVALUATIONS)).unwrap();
+    let after: Vec<u64> = laps
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(after.len(), 3, "{laps}");
+    assert_eq!(*after.last().unwrap(), rows.len() as u64);
 
     let (dir, exp) = RunDir::open(&path, "erl-iterative", 2, exp, true).unwrap();
     iterative::train(&dir, &exp, |_| panic!("a finished run has no episode left")).unwrap();

@@ -7,6 +7,7 @@ use std::time::Duration;
 use erl_racing::link::LinkSpec;
 use erl_racing::run::evaluate_run;
 use erl_racing::run_dir::RunDir;
+use erl_racing::saved_agent::Pick;
 use erl_racing::train::neat::{NeatExperiment, train};
 use scr_sim::server::{Server, ServerOptions};
 use scr_sim::track::Track;
@@ -22,7 +23,7 @@ fn a_saved_agent_laps_a_udp_server_as_it_laps_the_embedded_simulator() {
     let (dir, exp) = RunDir::open(&path, "neat", 8, exp, false).unwrap();
     train(&dir, &exp, |_| {}).unwrap();
 
-    let embedded = evaluate_run(&path, &LinkSpec::Embedded, "").unwrap();
+    let embedded = evaluate_run(&path, Pick::Best, &LinkSpec::Embedded, "").unwrap();
     let on_oval = embedded
         .iter()
         .find(|r| r.track == "e-track-5")
@@ -40,7 +41,7 @@ fn a_saved_agent_laps_a_udp_server_as_it_laps_the_embedded_simulator() {
     let stop = server.handle();
     let serving = std::thread::spawn(move || server.run());
     let link = LinkSpec::Udp(format!("127.0.0.1:{port}"));
-    let over_udp = evaluate_run(&path, &link, "e-track-5").unwrap();
+    let over_udp = evaluate_run(&path, Pick::Best, &link, "e-track-5").unwrap();
     stop.shutdown();
     serving.join().unwrap().unwrap();
 

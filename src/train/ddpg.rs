@@ -6,10 +6,13 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use burn::tensor::Device;
 use ddpg_burn::{Actor, Ddpg, DdpgConfig, DdpgError, MlpActor, Transition};
+use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::episode_log::EpisodeRecord;
 use crate::run_dir::RunDir;
+use crate::saved_agent::FrozenPolicy;
+use crate::selection::selection_lap;
 use crate::train::{Experiment, StageProgress, episode_seed, keep_logged, record};
 
 /// A DDPG experiment: the shared setup plus the hyperparameters.
@@ -36,6 +39,8 @@ impl DdpgExperiment {
 
 const STAGE: &str = "ddpg";
 const CHECKPOINT: &str = "checkpoint.ddpg";
+/// The agent of the run's fastest selection lap ([`crate::selection`]), without its buffer.
+pub const BEST: &str = "best.ddpg";
 
 /// Where a DDPG stage sits in its run: ERL trains after a NEAT stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,20 +72,36 @@ pub fn train(
         exp.ddpg.clone(),
         &Device::flex(),
     );
-    train_actor(dir, exp, agent, After::NOTHING, on_episode, |_| Ok(()))
+    let track = Track::builtin(&exp.experiment.track)?;
+    train_actor(
+        dir,
+        exp,
+        agent,
+        After::NOTHING,
+        on_episode,
+        |agent, episode| {
+            let mut policy = FrozenPolicy(MlpActor::freeze(agent.actor()));
+            if selection_lap(dir, &track, episode, &mut policy)? {
+                agent.save(dir.file(BEST), false)?;
+            }
+            Ok(())
+        },
+    )
 }
 
 /// Runs (or resumes) DDPG for `exp.experiment.episodes` episodes on any actor (ERL passes
-/// a converted genome), logging them after the episodes of earlier stages; calls
-/// `on_checkpoint` after each checkpoint (ERL writes the actor as a genome there, so an
-/// unfinished run can be evaluated).
+/// a converted genome), logging them after the episodes of earlier stages. After each
+/// checkpoint it calls `on_checkpoint(agent, episodes logged so far)`: the callers drive
+/// a selection lap there with the frozen actor evaluation uses ([`crate::selection`]) and
+/// save the agent if it was the fastest; ERL also writes the actor as a genome every
+/// time, so an unfinished run can be evaluated.
 pub fn train_actor<A: Actor>(
     dir: &RunDir,
     exp: &DdpgExperiment,
     mut agent: Ddpg<A>,
     after: After,
     mut on_episode: impl FnMut(&EpisodeRecord),
-    mut on_checkpoint: impl FnMut(&Ddpg<A>) -> Result<()>,
+    mut on_checkpoint: impl FnMut(&Ddpg<A>, u64) -> Result<()>,
 ) -> Result<Ddpg<A>> {
     let mut progress = match StageProgress::load(dir, STAGE)? {
         Some(progress) => {
@@ -136,7 +157,7 @@ pub fn train_actor<A: Actor>(
             agent.save(dir.file(CHECKPOINT), true)?;
             progress.episodes_done = done;
             progress.save(dir, STAGE, started)?;
-            on_checkpoint(&agent)?;
+            on_checkpoint(&agent, after.episodes + done)?;
         }
     }
     Ok(agent)

@@ -14,12 +14,15 @@ use burn::tensor::Device;
 use ddpg_burn::{Ddpg, DdpgConfig};
 use erl_bridge::{ConvertOptions, GenomeActor};
 use neat_core::{Config, Genome};
+use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
 use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
 use crate::run_dir::RunDir;
+use crate::saved_agent::FrozenPolicy;
+use crate::selection::selection_lap;
 use crate::train::ddpg::{After, DdpgExperiment, train_actor};
 use crate::train::neat::NeatExperiment;
 use crate::train::{Experiment, StageProgress};
@@ -100,6 +103,11 @@ impl ErlExperiment {
     }
 }
 
+/// The trained actor written back as a genome, at every checkpoint and at the end.
+pub const TRAINED: &str = "trained-genome.json";
+/// The trained actor of the run's fastest selection lap ([`crate::selection`]).
+pub const BEST_TRAINED: &str = "best-trained-genome.json";
+
 /// Runs (or resumes) both stages in `dir`.
 pub fn train(
     dir: &RunDir,
@@ -126,12 +134,21 @@ pub fn train(
         episodes: neat_done.episodes_done,
         wall_clock_s: neat_done.wall_clock_s,
     };
-    let write_trained = |agent: &Ddpg<GenomeActor>| -> Result<()> {
+    let write_trained = |agent: &Ddpg<GenomeActor>| -> Result<Genome> {
         let trained = agent
             .actor()
             .to_genome()
             .context("cannot write the trained actor back as a genome")?;
-        genome_file::write(&dir.file("trained-genome.json"), &trained)?;
+        genome_file::write(&dir.file(TRAINED), &trained)?;
+        Ok(trained)
+    };
+    let track = Track::builtin(&exp.experiment.track)?;
+    let on_checkpoint = |agent: &Ddpg<GenomeActor>, episode: u64| -> Result<()> {
+        let trained = write_trained(agent)?;
+        let mut policy = FrozenPolicy(agent.actor().to_frozen());
+        if selection_lap(dir, &track, episode, &mut policy)? {
+            genome_file::write(&dir.file(BEST_TRAINED), &trained)?;
+        }
         Ok(())
     };
     let agent = train_actor(
@@ -140,7 +157,7 @@ pub fn train(
         Ddpg::new(actor, exp.ddpg.clone()),
         after,
         on_episode,
-        write_trained,
+        on_checkpoint,
     )?;
     write_trained(&agent)?;
     Ok(ErlResult { evolved, agent })

@@ -12,10 +12,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use burn::tensor::Device;
 use ddpg_burn::DdpgConfig;
-use erl_bridge::ConvertOptions;
 use erl_bridge::schedule::iterative::{IterativeConfig, IterativeErl, Round, RoundOutcome};
 use erl_bridge::schedule::{EpisodeReport, Stall};
+use erl_bridge::{ConvertOptions, GenomeActor};
 use neat_core::{Config, Genome, Population};
+use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
@@ -23,6 +24,9 @@ use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
 use crate::racing_task::RacingTask;
 use crate::run_dir::RunDir;
+use crate::saved_agent::FrozenPolicy;
+use crate::selection::selection_lap;
+use crate::train::erl::BEST_TRAINED;
 use crate::train::{Experiment, keep_logged, record};
 
 /// An iterative ERL experiment.
@@ -119,6 +123,8 @@ pub fn train(
     mut on_episode: impl FnMut(&EpisodeRecord),
 ) -> Result<Genome> {
     let config = exp.schedule()?;
+    let neat = Config::from_str(&exp.neat_ini)?;
+    let track = Track::builtin(&exp.experiment.track)?;
     let device = Device::flex();
     let (mut erl, mut progress) = match std::fs::read_to_string(dir.file(PROGRESS)) {
         Ok(text) => {
@@ -139,11 +145,18 @@ pub fn train(
                 })
                 .collect::<Result<Vec<_>>>()?;
             let episodes = progress.episodes_done as usize;
-            let erl = IterativeErl::from_parts(config, population, None, rounds, episodes, device);
+            let erl = IterativeErl::from_parts(
+                config,
+                population,
+                None,
+                rounds,
+                episodes,
+                device.clone(),
+            );
             (erl, progress)
         }
         Err(_) => (
-            IterativeErl::new(config, device),
+            IterativeErl::new(config, device.clone()),
             IterativeProgress {
                 ddpg_episodes: vec![],
                 episodes_done: 0,
@@ -193,6 +206,14 @@ pub fn train(
         let r = progress.ddpg_episodes.len();
         genome_file::write(&dir.file(&round_file(r, "evolved")), &outcome.evolved)?;
         genome_file::write(&dir.file(&round_file(r, "trained")), &outcome.trained)?;
+        // Selection at round ends: the round's trained actor drives a lap from the grid.
+        let actor = GenomeActor::from_genome(&outcome.trained, &neat.genome, exp.convert, &device)
+            .context("cannot convert the round's trained genome")?;
+        let mut policy = FrozenPolicy(actor.to_frozen());
+        let episodes = erl.episodes_done() as u64;
+        if selection_lap(dir, &track, episodes, &mut policy)? {
+            genome_file::write(&dir.file(BEST_TRAINED), &outcome.trained)?;
+        }
         if let Some(agent) = erl.agent() {
             last_trained = Some(agent.actor().to_genome()?);
         }
