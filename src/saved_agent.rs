@@ -4,8 +4,9 @@
 //! What is read depends on the run's algorithm (its manifest): NEAT's `best-genome.json`,
 //! DDPG's `checkpoint.ddpg`, ERL's `trained-genome.json` (the trained actor written back
 //! as a genome; the conversion is exact, so converting it again gives the same actor).
-//! For DDPG and ERL, [`Pick::Best`] takes the agent of the run's fastest selection lap
-//! (`best.ddpg`, `best-trained-genome.json`; see [`crate::selection`]) when there is one.
+//! [`Pick::Best`] takes the agent of the run's fastest selection lap when there is one
+//! (`best-lap-genome.json`, `best.ddpg`, `best-trained-genome.json`; see
+//! [`crate::selection`]).
 
 use std::path::Path;
 
@@ -21,7 +22,7 @@ use crate::run_dir::RunDir;
 use crate::train::ddpg::{BEST, DdpgExperiment};
 use crate::train::erl::{BEST_TRAINED, ErlExperiment, TRAINED};
 use crate::train::iterative::IterativeExperiment;
-use crate::train::neat::NeatExperiment;
+use crate::train::neat::{BEST_LAP, NeatExperiment};
 
 /// A trained agent, ready to drive.
 #[derive(Debug, Clone)]
@@ -72,7 +73,7 @@ impl SavedAgent {
             "neat" => {
                 let (_, exp): (_, NeatExperiment) = RunDir::read(dir)?;
                 let config = Config::from_str(&exp.neat_ini).context(in_run("the NEAT config"))?;
-                let genome = genome_file::read(&dir.join("best-genome.json"))?;
+                let genome = genome_file::read(&chosen(BEST_LAP, "best-genome.json"))?;
                 NetworkPolicy::new(&genome, &config).context(in_run("the best genome"))?;
                 Ok(Self::Neat {
                     genome,

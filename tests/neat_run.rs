@@ -3,6 +3,7 @@
 
 use erl_racing::episode_log::EpisodeLog;
 use erl_racing::run_dir::RunDir;
+use erl_racing::selection::EVALUATIONS;
 use erl_racing::train::neat::{NeatExperiment, train};
 
 #[test]
@@ -45,8 +46,22 @@ fn two_generations_write_the_run_directory_and_resume_keeps_it() {
             .starts_with("digraph")
     );
 
+    // Each generation's best genome drove a selection lap from the grid.
+    let laps = std::fs::read_to_string(dir.file(EVALUATIONS)).unwrap();
+    let after: Vec<&str> = laps
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(after, ["30", "60"], "{laps}");
+
     let (dir, exp) = RunDir::open(&path, "neat", 3, NeatExperiment::thesis(99), true).unwrap();
     assert_eq!(exp.experiment.seed, 3, "resume keeps the stored config");
     train(&dir, &exp, |_| panic!("a finished run has no episode left")).unwrap();
     assert_eq!(EpisodeLog::read(&dir.file("episodes.csv")).unwrap(), rows);
+    assert_eq!(
+        std::fs::read_to_string(dir.file(EVALUATIONS)).unwrap(),
+        laps,
+        "and no selection lap"
+    );
 }

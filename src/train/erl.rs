@@ -88,6 +88,7 @@ impl ErlExperiment {
         Ok(NeatExperiment {
             experiment,
             neat_ini: self.neat_ini.clone(),
+            selection_laps: false,
         })
     }
 

@@ -14,6 +14,7 @@ use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
 use crate::policy::{NetworkPolicy, Policy};
 use crate::run_dir::RunDir;
+use crate::selection::selection_lap;
 use crate::train::{Experiment, StageProgress, episode_seed, keep_logged, record};
 
 /// A NEAT experiment: the shared setup plus the neat-python INI config, stored verbatim.
@@ -23,6 +24,11 @@ pub struct NeatExperiment {
     pub experiment: Experiment,
     /// The neat-python config file's text (the thesis's Appendix A by default).
     pub neat_ini: String,
+    /// Whether each generation's best genome drives a selection lap from the grid
+    /// ([`crate::selection`]); the fastest is written as `best-lap-genome.json`. ERL's
+    /// NEAT stage does not: its DDPG stage selects.
+    #[serde(default)]
+    pub selection_laps: bool,
 }
 
 impl NeatExperiment {
@@ -31,6 +37,7 @@ impl NeatExperiment {
         Self {
             experiment: Experiment::thesis(seed),
             neat_ini: neat_core::config::THESIS_NEAT_INI.to_owned(),
+            selection_laps: true,
         }
     }
 }
@@ -38,6 +45,8 @@ impl NeatExperiment {
 /// The stage's name: its rows' phase, `checkpoint.neat`, `progress-neat.toml`.
 pub(crate) const STAGE: &str = "neat";
 const CHECKPOINT: &str = "checkpoint.neat";
+/// The genome of the run's fastest selection lap.
+pub const BEST_LAP: &str = "best-lap-genome.json";
 
 /// Runs (or resumes) NEAT in `dir`; calls `on_episode` for every logged episode; returns
 /// the best genome found. Writes `best-genome.json` and `best-genome.dot` as it improves.
@@ -71,9 +80,11 @@ pub fn train(
     let mut log = dir.episode_log()?;
     let started = Instant::now();
     let mut best: Option<Genome> = population.best_genome().cloned();
+    let track = scr_sim::track::Track::builtin(&exp.experiment.track)?;
     while (population.generation() as u64) < generations {
         let base = progress.episodes_done;
         let mut finished: Vec<(u64, scr_env::EpisodeStats)> = Vec::new();
+        let mut generation_best: Option<Genome> = None;
         let mut failure: Option<anyhow::Error> = None;
         population.run(
             |genomes, config| {
@@ -98,6 +109,15 @@ pub fn train(
                         }
                     }
                 }
+                generation_best = genomes
+                    .iter()
+                    .map(|(_, g)| g)
+                    .max_by(|a, b| {
+                        a.fitness
+                            .unwrap_or(f64::MIN)
+                            .total_cmp(&b.fitness.unwrap_or(f64::MIN))
+                    })
+                    .cloned();
             },
             1,
         )?;
@@ -120,6 +140,14 @@ pub fn train(
         }
         population.save_checkpoint(dir.file(CHECKPOINT))?;
         progress.save(dir, STAGE, started)?;
+        if exp.selection_laps
+            && let Some(genome) = &generation_best
+        {
+            let mut policy = NetworkPolicy::new(genome, &config)?;
+            if selection_lap(dir, &track, progress.episodes_done, &mut policy)? {
+                genome_file::write(&dir.file(BEST_LAP), genome)?;
+            }
+        }
     }
     best.context("no generation was evaluated: --episodes is smaller than the population size")
 }
