@@ -11,7 +11,6 @@ use scr_sim::track::{Track, import_file};
 use scr_sim::world::{SimConfig, Start};
 
 use erl_racing::drive::bot_race;
-use erl_racing::episode_log::EpisodeLog;
 use erl_racing::laptimes::{self, format_lap_time, markdown_table};
 use erl_racing::link::LinkSpec;
 use erl_racing::plot::learning_curves;
@@ -187,11 +186,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Plot { runs, out, title } => {
             let curves = runs
                 .iter()
-                .map(|dir| {
-                    let label = run_label(dir)?;
-                    let rows = EpisodeLog::read(&dir.join("episodes.csv"))?;
-                    Ok(run::curve(&label, &rows))
-                })
+                .map(|dir| run::run_curve(&run_label(dir)?, dir))
                 .collect::<Result<Vec<_>>>()?;
             learning_curves(&out, &title, &curves)
                 .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", out.display()))?;

@@ -17,6 +17,9 @@ pub struct Curve {
     pub rewards: Vec<f64>,
     /// Episodes to mark with a vertical line and a label (e.g. "NEAT → DDPG").
     pub marks: Vec<(usize, String)>,
+    /// Finished selection laps from the grid: (episode, lap time in seconds), drawn as
+    /// dots labelled with the time (the thesis's figures mark lap times as dots).
+    pub laps: Vec<(usize, f64)>,
 }
 
 /// Mean over a trailing window of up to `window` values, one per input value.
@@ -56,7 +59,7 @@ const PALETTE: [RGBColor; 5] = [
 ];
 
 /// Draws the curves on one chart: faint raw rewards, the rolling mean (solid) and the
-/// rolling maximum (dashed-looking thin line) per learner, and the marks.
+/// rolling maximum (dashed-looking thin line) per learner, the marks and the lap dots.
 pub fn learning_curves(
     path: &Path,
     title: &str,
@@ -124,6 +127,20 @@ pub fn learning_curves(
                 ("sans-serif", 14).into_font().color(&color),
             )))?;
         }
+        // Lap dots on their own row below the labels, each with its time.
+        let lap_y = hi - (hi - lo) * 0.04 * ((curves.len() + i) as f64 + 0.5);
+        for &(episode, seconds) in &curve.laps {
+            chart.draw_series(std::iter::once(Circle::new(
+                (episode, lap_y),
+                4,
+                color.filled(),
+            )))?;
+            chart.draw_series(std::iter::once(Text::new(
+                crate::laptimes::format_lap_time(seconds),
+                (episode, lap_y),
+                ("sans-serif", 12).into_font().color(&color),
+            )))?;
+        }
     }
     chart
         .configure_series_labels()
@@ -154,6 +171,7 @@ mod tests {
             label: "ERL".into(),
             rewards: (0..100).map(|i| (i * i) as f64).collect(),
             marks: vec![(40, "NEAT → DDPG".into())],
+            laps: vec![(60, 188.03)],
         };
         learning_curves(&path, "test", &[curve]).unwrap();
         let bytes = std::fs::read(&path).unwrap();

@@ -171,6 +171,18 @@ pub fn evaluate_run(
     }
 }
 
+/// The curve of the run in `dir`: its `episodes.csv`, a mark where the phase changes and
+/// a dot for each finished selection lap.
+pub fn run_curve(label: &str, dir: &Path) -> Result<Curve> {
+    let rows = EpisodeLog::read(&dir.join("episodes.csv"))?;
+    let mut curve = curve(label, &rows);
+    curve.laps = crate::selection::finished_laps(dir)?
+        .into_iter()
+        .map(|(episode, seconds)| (episode as usize, seconds))
+        .collect();
+    Ok(curve)
+}
+
 /// The curve of a run's `episodes.csv`, with a mark where the phase changes.
 pub fn curve(label: &str, rows: &[EpisodeRecord]) -> Curve {
     let marks = rows
@@ -183,6 +195,7 @@ pub fn curve(label: &str, rows: &[EpisodeRecord]) -> Curve {
         label: label.to_owned(),
         rewards: rows.iter().map(|r| r.episode_return).collect(),
         marks,
+        laps: Vec::new(),
     }
 }
 
@@ -191,11 +204,10 @@ fn finish(dir: &mut RunDir) -> Result<Trained> {
     laptimes::write(dir.path(), &laps)
         .with_context(|| format!("cannot write the lap times in {}", dir.path().display()))?;
     let label = run_label(dir.path())?;
-    let rows = EpisodeLog::read(&dir.file("episodes.csv"))?;
     learning_curves(
         &dir.file("learning-curve.png"),
         &format!("{label} on e-track-2"),
-        &[curve(&label, &rows)],
+        &[run_curve(&label, dir.path())?],
     )
     .map_err(|e| anyhow::anyhow!("cannot draw the learning curve: {e}"))?;
     dir.finish()?;
@@ -247,9 +259,7 @@ pub fn compare(args: &RunArgs) -> Result<Vec<LapResult>> {
     let mut curves = Vec::new();
     for run in &trained {
         laps.extend(run.laps.iter().cloned());
-        let label = run_label(&run.dir)?;
-        let rows = EpisodeLog::read(&run.dir.join("episodes.csv"))?;
-        curves.push(curve(&label, &rows));
+        curves.push(run_curve(&run_label(&run.dir)?, &run.dir)?);
     }
     laptimes::write(&out, &laps)?;
     learning_curves(

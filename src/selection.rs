@@ -49,6 +49,38 @@ pub fn best_lap(dir: &Path) -> Result<Option<BestLap>> {
     }
 }
 
+/// The finished selection laps of the run in `dir`: (episodes done, lap time in seconds).
+/// Empty when the run has no `evaluations.csv`.
+pub fn finished_laps(dir: &Path) -> Result<Vec<(u64, f64)>> {
+    let path = dir.join(EVALUATIONS);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    let mut laps = Vec::new();
+    for (n, line) in text.lines().enumerate().skip(1) {
+        let mut fields = line.split(',');
+        let bad = || {
+            format!(
+                "{} line {}: {line:?} is not a selection lap",
+                path.display(),
+                n + 1
+            )
+        };
+        let episode = fields
+            .next()
+            .and_then(|f| f.parse().ok())
+            .with_context(bad)?;
+        match fields.next() {
+            Some("") => {}
+            Some(t) => laps.push((episode, t.parse().ok().with_context(bad)?)),
+            None => anyhow::bail!(bad()),
+        }
+    }
+    Ok(laps)
+}
+
 /// Drives `policy` for one lap from the grid of `track`, logs the lap as done after
 /// `episode` training episodes, and returns whether it is the fastest finished lap of the
 /// run so far (then recorded as the best; the caller saves the agent).
@@ -138,6 +170,10 @@ mod tests {
         // Slower again: the best stays.
         assert!(!selection_lap(&dir, &track, 200, &mut driver(0.6)).unwrap());
         assert_eq!(best_lap(dir.path()).unwrap(), Some(best));
+
+        let finished = finished_laps(dir.path()).unwrap();
+        assert_eq!(finished.len(), 3);
+        assert_eq!(finished[1], (150, best.lap_time_s));
 
         let log = std::fs::read_to_string(dir.file(EVALUATIONS)).unwrap();
         let rows: Vec<&str> = log.lines().collect();
