@@ -11,6 +11,7 @@
 //! - [`selection`]: a selection lap at every checkpoint; the fastest names the best agent.
 //! - [`policy`]: what drives the car (a genome's network, an actor, a closure).
 //! - [`genome_file`]: genomes as JSON files (`best-genome.json`).
+//! - [`drawing`]: genome drawings as DOT, and SVG/PNG where Graphviz is installed.
 //! - [`link`]: where a run drives (`embedded` or `udp://HOST:PORT`).
 //! - [`racing_task`]: the racing environment as the learners' environment trait.
 //! - [`progress`]: the progress bar.
@@ -18,6 +19,7 @@
 //! - [`atomic`]: writes that must not be lost.
 
 pub mod atomic;
+pub mod drawing;
 pub mod drive;
 pub mod episode_log;
 pub mod evaluate;

@@ -18,6 +18,7 @@ use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
+use crate::drawing::write_drawing;
 use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
 use crate::run_dir::RunDir;
@@ -127,9 +128,9 @@ pub fn train(
         &dir.file("actor.txt"),
         erl_bridge::describe(layering, &evolved).as_bytes(),
     )?;
-    write_atomic(
+    write_drawing(
         &dir.file("actor.dot"),
-        erl_bridge::to_dot(layering, &evolved).as_bytes(),
+        &erl_bridge::to_dot(layering, &evolved),
     )?;
     let after = After {
         episodes: neat_done.episodes_done,

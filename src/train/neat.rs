@@ -9,7 +9,7 @@ use neat_core::{Config, Genome, Population};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::atomic::write_atomic;
+use crate::drawing::write_drawing;
 use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
 use crate::policy::{NetworkPolicy, Policy};
@@ -136,7 +136,7 @@ pub fn train(
             best = Some(champion.clone());
             genome_file::write(&dir.file("best-genome.json"), champion)?;
             let dot = neat_core::dot::to_dot(champion, &config.genome, &Default::default());
-            write_atomic(&dir.file("best-genome.dot"), dot.as_bytes())?;
+            write_drawing(&dir.file("best-genome.dot"), &dot)?;
         }
         population.save_checkpoint(dir.file(CHECKPOINT))?;
         progress.save(dir, STAGE, started)?;
@@ -146,6 +146,8 @@ pub fn train(
             let mut policy = NetworkPolicy::new(genome, &config)?;
             if selection_lap(dir, &track, progress.episodes_done, &mut policy)? {
                 genome_file::write(&dir.file(BEST_LAP), genome)?;
+                let dot = neat_core::dot::to_dot(genome, &config.genome, &Default::default());
+                write_drawing(&dir.file("best-lap-genome.dot"), &dot)?;
             }
         }
     }
