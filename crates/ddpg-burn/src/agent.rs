@@ -382,22 +382,9 @@ fn check_input(what: &'static str, values: &[f32], width: usize) -> Result<(), D
 mod tests {
     use super::*;
     use crate::frozen::FrozenActor;
-    use burn::module::{ModuleMapper, ModuleVisitor, Param};
+    use burn::module::{ModuleMapper, Param};
 
-    /// Every float parameter of a module, in visiting order.
-    fn flat<M: Module>(m: &M) -> Vec<f32> {
-        #[derive(Default)]
-        struct All(Vec<f32>);
-        impl ModuleVisitor for All {
-            fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-                self.0
-                    .extend(p.val().into_data().try_into_vec::<f32>().unwrap());
-            }
-        }
-        let mut all = All::default();
-        m.visit(&mut all);
-        all.0
-    }
+    use crate::finite::parameter_values as flat;
 
     fn trained_agent() -> Ddpg<MlpActor> {
         let config = DdpgConfig {

@@ -69,15 +69,11 @@ impl Optimizer for FusedAdam {
     ) -> (Tensor<D>, Option<Self::State<D>>) {
         let device = tensor.device();
         let time = state.as_ref().map_or(0, |s| s.momentum.time) + 1;
-        let all_f32 = [Some(&tensor), Some(&grad)]
-            .into_iter()
-            .chain(
-                state
-                    .iter()
-                    .flat_map(|s| [Some(&s.momentum.moment_1), Some(&s.momentum.moment_2)]),
-            )
-            .flatten()
-            .all(|t| t.dtype() == DType::F32);
+        let mut tensors = vec![&tensor, &grad];
+        if let Some(s) = &state {
+            tensors.extend([&s.momentum.moment_1, &s.momentum.moment_2]);
+        }
+        let all_f32 = tensors.iter().all(|t| t.dtype() == DType::F32);
         if !all_f32 {
             // burn's Adam does the same step with tensor operations.
             return self.reference.step(lr, tensor, grad, state);
@@ -198,24 +194,16 @@ fn fused_step(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use burn::module::{Module, ModuleVisitor, Param};
+    use burn::module::Module;
     use burn::optim::GradientsParams;
 
     use crate::actor::{Actor, MlpActor};
+    use crate::finite::parameter_values;
     use crate::rng::seeded;
 
+    /// Parameters as bits: bit-for-bit comparisons.
     fn flat<M: Module>(m: &M) -> Vec<u32> {
-        #[derive(Default)]
-        struct All(Vec<u32>);
-        impl ModuleVisitor for All {
-            fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-                let v = p.val().into_data().try_into_vec::<f32>().unwrap();
-                self.0.extend(v.iter().map(|x| x.to_bits()));
-            }
-        }
-        let mut all = All::default();
-        m.visit(&mut all);
-        all.0
+        parameter_values(m).iter().map(|x| x.to_bits()).collect()
     }
 
     fn actor() -> MlpActor {

@@ -75,19 +75,7 @@ mod tests {
     use crate::rng::seeded;
     use burn::tensor::Device;
 
-    fn flat(m: &MlpActor) -> Vec<f32> {
-        #[derive(Default)]
-        struct All(Vec<f32>);
-        impl ModuleVisitor for All {
-            fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-                self.0
-                    .extend(p.val().into_data().try_into_vec::<f32>().unwrap());
-            }
-        }
-        let mut all = All::default();
-        m.visit(&mut all);
-        all.0
-    }
+    use crate::finite::parameter_values as flat;
 
     #[test]
     fn blends_every_parameter_by_tau() {
