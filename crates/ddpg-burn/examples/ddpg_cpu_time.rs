@@ -1,6 +1,7 @@
 //! Per-call CPU time (not wall time) of acting and updating, read from
 //! `/proc/thread-self/schedstat`, so figures stay meaningful on a shared, loaded machine.
-//! Linux only. `cargo run -p ddpg-burn --release --example ddpg_cpu_time [--features ndarray]`
+//! Linux only. `cargo run -p ddpg-burn --release --example ddpg_cpu_time [--features ndarray]
+//! [-- update]` (`update`: the update alone, many rounds, for a profiler).
 
 use std::hint::black_box;
 
@@ -63,6 +64,15 @@ fn full_agent(backend: Backend) -> Ddpg<MlpActor> {
 }
 
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("update") {
+        let mut agent = full_agent(Backend::Flex);
+        // 400 calls a round: the thread's CPU clock ticks in 4 ms steps (10 µs a call).
+        let us = median_cpu_us(15, 400, || {
+            black_box(agent.update().unwrap());
+        });
+        println!("update, batch 64, full 100k buffer (flex) | {us:.1}");
+        return;
+    }
     let obs: Vec<f32> = (0..OBS).map(|i| (i as f32 * 0.37).sin()).collect();
     #[allow(unused_mut)]
     let mut backends = vec![("flex", Backend::Flex)];

@@ -248,10 +248,8 @@ impl<A: Actor> Ddpg<A> {
         let critic_loss = (q - y).square().mean();
         let critic_value = self.finite(critic_loss.clone(), "critic loss")?;
         let grads = GradientsParams::from_grads(critic_loss.backward(), &self.critic);
-        self.critic = self
-            .critic_optim
-            .0
-            .step(self.config.lr_critic, self.critic.clone(), grads);
+        let (optim, lr) = (&mut self.critic_optim.0, self.config.lr_critic);
+        in_place(&mut self.critic, |critic| optim.step(lr, critic, grads));
 
         // Actor: ascend Q(s, μ(s)) through the freshly updated critic. The critic's own
         // weights need no gradient here, only the path through its input.
@@ -262,16 +260,19 @@ impl<A: Actor> Ddpg<A> {
             .neg();
         let actor_value = self.finite(actor_loss.clone(), "actor loss")?;
         let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
-        self.actor = self
-            .actor_optim
-            .0
-            .step(self.config.lr_actor, self.actor.clone(), grads)
-            .after_step();
+        let (optim, lr) = (&mut self.actor_optim.0, self.config.lr_actor);
+        in_place(&mut self.actor, |actor| {
+            optim.step(lr, actor, grads).after_step()
+        });
 
         // Targets follow slowly.
-        let tau = self.config.tau;
-        self.target_actor = soft_update(self.target_actor.clone(), &self.actor, tau);
-        self.target_critic = soft_update(self.target_critic.clone(), &self.critic, tau);
+        let (actor, critic, tau) = (&self.actor, &self.critic, self.config.tau);
+        in_place(&mut self.target_actor, |target| {
+            soft_update(target, actor, tau)
+        });
+        in_place(&mut self.target_critic, |target| {
+            soft_update(target, critic, tau)
+        });
         self.updates += 1;
 
         if self.config.checkpoint_every > 0
@@ -360,6 +361,16 @@ impl<A: Actor> Ddpg<A> {
         }
         Ok(())
     }
+}
+
+/// Replaces `module` by `step(module)`, handing the step the only reference to its tensors.
+///
+/// Stepping a clone (`module.clone()`) leaves every parameter buffer shared, so the
+/// optimizer and the soft update copy each one before writing it (two copies in burn-flex:
+/// 4 % of an update). A panic inside `step` aborts the process: the module has been moved
+/// out and there is nothing sound to put back. Only burn's invariant checks can panic there.
+fn in_place<M>(module: &mut M, step: impl FnOnce(M) -> M) {
+    replace_with::replace_with_or_abort(module, step);
 }
 
 fn check_input(what: &'static str, values: &[f32], width: usize) -> Result<(), DdpgError> {

@@ -14,6 +14,8 @@ use burn::optim::{
 };
 use burn::tensor::{DType, Device, Tensor, TensorData};
 
+use crate::host::{f32_buffer, f32s, f32s_mut};
+
 /// Adam (Kingma & Ba 2015, burn's formulation, no AMSGrad or weight decay) fused per
 /// parameter.
 #[derive(Clone)]
@@ -96,10 +98,10 @@ impl Optimizer for FusedAdam {
             self,
             lr as f32,
             time,
-            slice(&mut param),
-            slice_ref(&grad),
-            slice(&mut m),
-            slice(&mut v),
+            f32s_mut(&mut param),
+            f32s(&grad),
+            f32s_mut(&mut m),
+            f32s_mut(&mut v),
         );
         let back = |d: TensorData| Tensor::<D>::from_data(d, &device);
         let state = AdamState::new(AdaptiveMomentumState::new(time, back(m), back(v)));
@@ -109,30 +111,6 @@ impl Optimizer for FusedAdam {
     fn to_device<const D: usize>(state: Self::State<D>, device: &Device) -> Self::State<D> {
         Adam::to_device(state, device)
     }
-}
-
-/// An `f32` buffer that can be viewed as a slice: `data` itself, or re-packed if its bytes
-/// are not aligned for `f32` (possible for bytes read back from a file).
-fn f32_buffer(data: TensorData) -> TensorData {
-    if data.as_slice::<f32>().is_ok() {
-        return data;
-    }
-    let values = data
-        .as_bytes()
-        .chunks_exact(4)
-        .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
-        .collect::<Vec<f32>>();
-    TensorData::new(values, data.shape().clone())
-}
-
-fn slice(data: &mut TensorData) -> &mut [f32] {
-    data.as_mut_slice()
-        .expect("an f32 buffer checked by f32_buffer")
-}
-
-fn slice_ref(data: &TensorData) -> &[f32] {
-    data.as_slice()
-        .expect("an f32 buffer checked by f32_buffer")
 }
 
 /// Zero for a subnormal `x` (|x| < 1.2·10⁻³⁸), else `x`.

@@ -26,6 +26,7 @@ mod error;
 mod finite;
 mod frozen;
 mod fused_adam;
+mod host;
 mod layer;
 mod noise;
 pub mod pendulum;

@@ -9,7 +9,9 @@
 use std::collections::HashMap;
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
-use burn::tensor::{Tensor, TensorData};
+use burn::tensor::{DType, Tensor, TensorData};
+
+use crate::host::{f32_buffer, f32s, f32s_mut};
 
 /// Blend `target` towards `online` by `tau`; parameters without an online twin are kept.
 ///
@@ -35,8 +37,13 @@ struct Collect {
 
 impl ModuleVisitor for Collect {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        let t = param.val().without_autodiff();
-        self.tensors.insert(param.id, t.into_data());
+        let data = param.val().without_autodiff().into_data();
+        let data = if data.dtype() == DType::F32 {
+            f32_buffer(data)
+        } else {
+            data
+        };
+        self.tensors.insert(param.id, data);
     }
 }
 
@@ -53,12 +60,14 @@ impl ModuleMapper for Blend {
         let tau = self.tau;
         param.map(|target| {
             let device = target.device();
-            let mut blended = target.clone().into_data();
-            let (Ok(t), Ok(o)) = (blended.as_mut_slice::<f32>(), online.as_slice::<f32>()) else {
-                // Not f32 (or unaligned bytes): the same blend as tensor operations.
+            if target.dtype() != DType::F32 || online.dtype() != DType::F32 {
+                // Not f32: the same blend as tensor operations.
                 let online = Tensor::<D>::from_data(online.convert_dtype(target.dtype()), &device);
                 return target.clone() + (online.reshape(target.shape()) - target).mul_scalar(tau);
-            };
+            }
+            // Moved, not cloned: an unshared buffer is blended where it lies.
+            let mut blended = f32_buffer(target.into_data());
+            let (t, o) = (f32s_mut(&mut blended), f32s(&online));
             assert_eq!(t.len(), o.len(), "target and online parameter sizes differ");
             for (t, &o) in t.iter_mut().zip(o) {
                 *t += (o - *t) * tau;
