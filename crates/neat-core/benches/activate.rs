@@ -93,7 +93,8 @@ fn bench(c: &mut Criterion) {
                 black_box(out)
             })
         });
-        // libm's tanh alone, as many calls as the network makes (one per node).
+        // The activation alone, as many calls as the network makes (one per node): ours
+        // and libm's `tanh` (what it replaced), back to back.
         let nodes = net.evaluation_order().count();
         let zs: Vec<f64> = (0..nodes).map(|i| (i as f64 * 0.61).sin()).collect();
         c.bench_function(&format!("tanh_calls/{name}"), |b| {
@@ -101,6 +102,14 @@ fn bench(c: &mut Criterion) {
                 black_box(&zs)
                     .iter()
                     .map(|&z| Activation::Tanh.apply(z))
+                    .sum::<f64>()
+            })
+        });
+        c.bench_function(&format!("libm_tanh_calls/{name}"), |b| {
+            b.iter(|| {
+                black_box(&zs)
+                    .iter()
+                    .map(|&z| (2.5 * z).clamp(-60.0, 60.0).tanh())
                     .sum::<f64>()
             })
         });

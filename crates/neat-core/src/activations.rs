@@ -78,7 +78,8 @@ impl Activation {
     pub fn apply(self, z: f64) -> f64 {
         match self {
             Activation::Sigmoid => 1.0 / (1.0 + (-(5.0 * z).clamp(-60.0, 60.0)).exp()),
-            Activation::Tanh => (2.5 * z).clamp(-60.0, 60.0).tanh(),
+            // neat-python clamps 2.5z to ±60 first; this `tanh` is already ±1 (or NaN) there.
+            Activation::Tanh => crate::tanh::tanh(2.5 * z),
             Activation::Sin => (5.0 * z).clamp(-60.0, 60.0).sin(),
             Activation::Gauss => {
                 let z = z.clamp(-3.4, 3.4);

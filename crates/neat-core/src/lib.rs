@@ -70,6 +70,8 @@ pub mod species;
 pub mod stagnation;
 /// Per-generation statistics.
 pub mod statistics;
+/// `tanh` without a libm call (within 2 ulp of libm), for the `tanh` activation.
+pub mod tanh;
 
 pub use activations::Activation;
 pub use aggregations::Aggregation;

@@ -29,10 +29,15 @@ pub enum NetworkError {
 }
 
 /// One node's evaluation: `values[slot] = act(bias + response · agg(links))`.
+///
+/// Its links from input pins come first (connection keys sort by source, inputs are
+/// negative) and read the caller's input slice directly; the rest read node values.
 #[derive(Debug, Clone, PartialEq)]
 struct NodeEval {
     slot: u32,
     links_start: u32,
+    /// End of the links whose source is an input pin (`source` = input index).
+    inputs_end: u32,
     links_end: u32,
     bias: f64,
     response: f64,
@@ -181,6 +186,8 @@ impl FeedForwardNetwork {
         for &i in &order {
             let node = &genome.nodes[&node_keys[i]];
             let start = links.len() as u32;
+            let from_inputs = incoming(i).iter().take_while(|&&(src, _)| src < 0).count();
+            debug_assert!(incoming(i)[from_inputs..].iter().all(|&(src, _)| src >= 0));
             for &(src, w) in incoming(i) {
                 let slot = if src < 0 {
                     (-src - 1) as u32
@@ -195,6 +202,7 @@ impl FeedForwardNetwork {
             evals.push(NodeEval {
                 slot: slot_of_node[i],
                 links_start: start,
+                inputs_end: start + from_inputs as u32,
                 links_end: links.len() as u32,
                 bias: node.bias,
                 response: node.response,
@@ -230,21 +238,37 @@ impl FeedForwardNetwork {
                 got: outputs.len(),
             });
         }
-        self.values[..self.num_inputs].copy_from_slice(inputs);
         for e in &self.evals {
-            let links = &self.links[e.links_start as usize..e.links_end as usize];
+            let (start, mid, end) = (
+                e.links_start as usize,
+                e.inputs_end as usize,
+                e.links_end as usize,
+            );
+            let (from_inputs, from_nodes) = (&self.links[start..mid], &self.links[mid..end]);
             let values = &self.values;
             let agg = match e.aggregation {
                 // Left to right, one multiply and one add per link (no fused
                 // multiply-add), as Python's `sum`.
                 Aggregation::Sum => {
                     let mut s = 0.0;
-                    for l in links {
+                    for l in from_inputs {
+                        s += inputs[l.source as usize] * l.weight;
+                    }
+                    for l in from_nodes {
                         s += values[l.source as usize] * l.weight;
                     }
                     s
                 }
-                other => other.apply(links.iter().map(|l| values[l.source as usize] * l.weight)),
+                other => other.apply(
+                    from_inputs
+                        .iter()
+                        .map(|l| inputs[l.source as usize] * l.weight)
+                        .chain(
+                            from_nodes
+                                .iter()
+                                .map(|l| values[l.source as usize] * l.weight),
+                        ),
+                ),
             };
             self.values[e.slot as usize] = e.activation.apply(e.bias + e.response * agg);
         }
@@ -374,8 +398,9 @@ mod tests {
         );
         let mut net = FeedForwardNetwork::create(&g, &config).unwrap();
         let out = net.activate_to_vec(&[9.0]).unwrap();
-        let h = (2.5f64 * 0.4).tanh();
-        assert_eq!(out, vec![(2.5f64 * 0.2).tanh(), (2.5 * 0.5 * h).tanh()]);
+        let tanh = crate::tanh::tanh;
+        let h = tanh(2.5 * 0.4);
+        assert_eq!(out, vec![tanh(2.5 * 0.2), tanh(2.5 * 0.5 * h)]);
     }
 
     #[test]
