@@ -20,6 +20,10 @@ pub enum ConvertError {
         /// The output key.
         node: NodeKey,
     },
+    /// The config asks for neat-python 0.92's orphan-node rule, which no layered network
+    /// with trainable weights reproduces (an output left out must stay exactly 0.0).
+    #[error("orphan_nodes = skip (neat-python 0.92) cannot be converted; use orphan_nodes = bias")]
+    OrphanNodesSkip,
     /// A node needed by an output sits on a cycle, so the genome is not feed-forward.
     #[error(
         "node {node} is needed by an output but lies on a cycle: the genome is not feed-forward"

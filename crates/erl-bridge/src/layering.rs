@@ -12,7 +12,9 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use neat_core::config::GenomeConfig;
-use neat_core::{ConnectionKey, Genome, NodeKey, feed_forward_layers, required_for_output};
+use neat_core::{
+    ConnectionKey, Genome, NodeKey, OrphanNodes, feed_forward_layers, required_for_output,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ConvertError;
@@ -75,6 +77,9 @@ pub struct Layering {
 impl Layering {
     /// The layering of `genome`'s enabled connections under `config`.
     pub fn of_genome(genome: &Genome, config: &GenomeConfig) -> Result<Self, ConvertError> {
+        if config.orphan_nodes == OrphanNodes::Skip {
+            return Err(ConvertError::OrphanNodesSkip);
+        }
         let enabled: Vec<ConnectionKey> = genome
             .connections
             .values()
@@ -308,6 +313,18 @@ mod tests {
         assert_eq!(l.layers()[1], vec![Unit::Node(2), Unit::Proxy(-1)]);
         assert_eq!(l.layers()[2], vec![Unit::Node(3), Unit::Proxy(-1)]);
         assert_eq!(l.proxy_count(), 2);
+    }
+
+    #[test]
+    fn the_0_92_orphan_rule_is_refused() {
+        let mut config = neat_core::Config::thesis_neat().genome;
+        let genome = crate::example::thesis_shaped_genome();
+        assert!(Layering::of_genome(&genome, &config).is_ok());
+        config.orphan_nodes = OrphanNodes::Skip;
+        assert!(matches!(
+            Layering::of_genome(&genome, &config),
+            Err(ConvertError::OrphanNodesSkip)
+        ));
     }
 
     #[test]

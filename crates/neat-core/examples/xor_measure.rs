@@ -1,6 +1,7 @@
 //! Success rate, median generations and time per generation of XOR over many seeds.
 //! `cargo run -p neat-core --release --example xor_measure -- [seeds] [max_gens] [config]`
-//! Prints one line of key=value figures (read by benches/peers/neat/compare_xor.sh).
+//! Prints one line of key=value figures (read by benches/peers/neat/compare_xor.sh), the
+//! last, `per_seed`, each seed's solving generation (`-`: unsolved).
 use std::time::Instant;
 
 use neat_core::{Config, FeedForwardNetwork, Genome, Population};
@@ -34,6 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut solved_gens = Vec::new();
     let mut total_gens = 0usize;
     let mut total_time = 0.0;
+    let mut per_seed = Vec::new();
     for seed in 0..seeds {
         let mut pop = Population::new(config.clone(), seed);
         let t0 = Instant::now();
@@ -48,6 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if let Some(g) = pop.solved_at() {
             solved_gens.push(g as f64);
         }
+        per_seed.push(pop.solved_at().map_or("-".to_string(), |g| g.to_string()));
     }
     solved_gens.sort_by(f64::total_cmp);
     let n = solved_gens.len();
@@ -57,8 +60,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         _ => (solved_gens[n / 2 - 1] + solved_gens[n / 2]) / 2.0,
     };
     println!(
-        "impl=neat-core seeds={seeds} solved={n} median_generations={median} ms_per_generation={:.4} generations_total={total_gens}",
-        1000.0 * total_time / total_gens as f64
+        "impl=neat-core seeds={seeds} solved={n} median_generations={median} ms_per_generation={:.4} generations_total={total_gens} per_seed={}",
+        1000.0 * total_time / total_gens as f64,
+        per_seed.join(",")
     );
     Ok(())
 }

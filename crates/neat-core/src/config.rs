@@ -152,6 +152,21 @@ pub enum StructuralMutationSurer {
     Default,
 }
 
+/// What a network does with a node that has no enabled input: `orphan_nodes` in
+/// `[DefaultGenome]`, a key of ours (neat-python ignores keys it does not know).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum OrphanNodes {
+    /// `bias` (default): neat-python 2.0's fix of its issue #255, the node is a bias neuron
+    /// and outputs `act(bias)`.
+    #[default]
+    Bias,
+    /// `skip`: neat-python 0.92, the node is never evaluated, nor anything depending on it,
+    /// and an output that is not evaluated reads 0.0. It changes the fitness landscape:
+    /// with `bias`, a genome that lost every connection still scores (XOR: a constant 0.5
+    /// earns 3.0 of 4), which is why 0.92 solves XOR more often than 2.0 (docs/neat.md).
+    Skip,
+}
+
 /// `[NEAT]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NeatConfig {
@@ -181,6 +196,9 @@ pub struct GenomeConfig {
     pub node_delete_prob: f64,
     pub single_structural_mutation: bool,
     pub structural_mutation_surer: StructuralMutationSurer,
+    /// Older checkpoints have no such field: they read as the default.
+    #[serde(default)]
+    pub orphan_nodes: OrphanNodes,
     pub bias: FloatAttributeConfig,
     pub response: FloatAttributeConfig,
     pub activation: ChoiceAttributeConfig<Activation>,
@@ -615,6 +633,18 @@ fn read_genome(ini: &Ini, warnings: &mut Vec<String>) -> Result<GenomeConfig, Co
             ));
         }
     };
+    let orphan_raw = s.text("orphan_nodes", Some("bias"))?;
+    let orphan_nodes = match orphan_raw.to_lowercase().as_str() {
+        "bias" => OrphanNodes::Bias,
+        "skip" => OrphanNodes::Skip,
+        _ => {
+            return Err(s.invalid(
+                "orphan_nodes",
+                &orphan_raw,
+                "expected bias (neat-python 2.0) or skip (0.92)",
+            ));
+        }
+    };
     let enabled_default_raw = s.text("enabled_default", None)?;
     let enabled_default = match enabled_default_raw.to_lowercase().as_str() {
         "1" | "on" | "yes" | "true" => Some(true),
@@ -642,6 +672,7 @@ fn read_genome(ini: &Ini, warnings: &mut Vec<String>) -> Result<GenomeConfig, Co
         node_delete_prob: s.float("node_delete_prob", None)?,
         single_structural_mutation: s.boolean("single_structural_mutation", Some(false))?,
         structural_mutation_surer,
+        orphan_nodes,
         bias: s.float_attribute("bias")?,
         response: s.float_attribute("response")?,
         activation: s.choice_attribute("activation", "sigmoid")?,
@@ -977,6 +1008,15 @@ mod tests {
             )
             .is_err()
         );
+        assert_eq!(
+            with("orphan_nodes = skip", "DefaultGenome")
+                .unwrap()
+                .genome
+                .orphan_nodes,
+            OrphanNodes::Skip
+        );
+        let e = with("orphan_nodes = zero", "DefaultGenome").unwrap_err();
+        assert!(e.to_string().contains("orphan_nodes"), "{e}");
         let c = with("structural_mutation_surer = on", "DefaultGenome").unwrap();
         assert!(c.genome.structural_mutation_surer());
         assert!(with("structural_mutation_surer = maybe", "DefaultGenome").is_err());

@@ -75,7 +75,7 @@ pub mod tanh;
 
 pub use activations::Activation;
 pub use aggregations::Aggregation;
-pub use config::{Config, ConfigError};
+pub use config::{Config, ConfigError, OrphanNodes};
 pub use gene_map::GeneMap;
 pub use genes::{ConnectionGene, ConnectionKey, NodeGene, NodeKey};
 pub use genome::{Genome, GenomeKey};

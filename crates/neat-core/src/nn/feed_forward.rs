@@ -6,7 +6,7 @@ use thiserror::Error;
 
 use crate::activations::Activation;
 use crate::aggregations::Aggregation;
-use crate::config::Config;
+use crate::config::{Config, OrphanNodes};
 use crate::genes::{ConnectionKey, NodeKey};
 use crate::genome::Genome;
 
@@ -137,16 +137,21 @@ impl FeedForwardNetwork {
             }
         }
 
-        // Layers: bias neurons (no enabled input) first, then rounds of ready nodes.
+        // Layers: bias neurons (no enabled input) first, then rounds of ready nodes. With
+        // `orphan_nodes = skip` (0.92) such nodes are never ready, so nothing that
+        // depends on them is evaluated either, and an output left out reads 0.0.
+        let bias_neurons = gc.orphan_nodes == OrphanNodes::Bias;
         let mut ready = vec![false; n];
         let mut order: Vec<usize> = Vec::with_capacity(n);
         for i in 0..n {
-            if required[i] && incoming(i).is_empty() {
+            if required[i] && incoming(i).is_empty() && bias_neurons {
                 ready[i] = true;
                 order.push(i);
             }
         }
-        let mut pending: Vec<usize> = (0..n).filter(|&i| required[i] && !ready[i]).collect();
+        let mut pending: Vec<usize> = (0..n)
+            .filter(|&i| required[i] && !ready[i] && !incoming(i).is_empty())
+            .collect();
         let mut layer = Vec::new();
         loop {
             layer.clear();
@@ -401,6 +406,35 @@ mod tests {
         let tanh = crate::tanh::tanh;
         let h = tanh(2.5 * 0.4);
         assert_eq!(out, vec![tanh(2.5 * 0.2), tanh(2.5 * 0.5 * h)]);
+    }
+
+    #[test]
+    fn orphan_nodes_skip_is_neat_python_0_92() {
+        // Output 0 has only a disabled input, output 1 hangs off hidden 3 (no input),
+        // output 2 is fed by the input: 0.92 evaluates only output 2.
+        let mut config = Config::thesis_neat();
+        config.genome.num_inputs = 1;
+        config.genome.num_outputs = 3;
+        config.genome.orphan_nodes = OrphanNodes::Skip;
+        let g = genome(
+            vec![
+                node(0, 0.2, Activation::Tanh),
+                node(1, 0.0, Activation::Tanh),
+                node(2, 0.1, Activation::Tanh),
+                node(3, 0.4, Activation::Tanh),
+            ],
+            &[(-1, 0, 1.0, false), (3, 1, 0.5, true), (-1, 2, 0.5, true)],
+        );
+        let mut net = FeedForwardNetwork::create(&g, &config).unwrap();
+        assert_eq!(net.evaluation_order().collect::<Vec<_>>(), vec![2]);
+        let out = net.activate_to_vec(&[0.6]).unwrap();
+        assert_eq!(
+            out,
+            vec![0.0, 0.0, crate::tanh::tanh(2.5 * (0.1 + 0.5 * 0.6))]
+        );
+        config.genome.orphan_nodes = OrphanNodes::Bias;
+        let net = FeedForwardNetwork::create(&g, &config).unwrap();
+        assert_eq!(net.evaluation_order().collect::<Vec<_>>(), vec![0, 3, 1, 2]);
     }
 
     #[test]
