@@ -2,6 +2,8 @@
 //! layer order, each reading a contiguous run of `(source slot, weight)` links. f64
 //! throughout, like Python. `activate` does not allocate.
 
+use std::cell::RefCell;
+
 use thiserror::Error;
 
 use crate::activations::Activation;
@@ -34,6 +36,7 @@ pub enum NetworkError {
 /// negative) and read the caller's input slice directly; the rest read node values.
 #[derive(Debug, Clone, PartialEq)]
 struct NodeEval {
+    key: NodeKey,
     slot: u32,
     links_start: u32,
     /// End of the links whose source is an input pin (`source` = input index).
@@ -61,11 +64,40 @@ struct Link {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeedForwardNetwork {
     num_inputs: usize,
-    output_slots: Vec<u32>,
+    /// Outputs occupy the value slots right after the inputs.
+    num_outputs: usize,
     evals: Vec<NodeEval>,
     links: Vec<Link>,
     values: Vec<f64>,
-    slot_keys: Vec<NodeKey>,
+}
+
+/// The working arrays of [`FeedForwardNetwork::create`], kept per thread: NEAT builds a
+/// network for every genome of every generation, and for small genomes (XOR) a dozen
+/// fresh vectors per build made allocation a quarter of a generation.
+#[derive(Default)]
+struct Scratch {
+    node_keys: Vec<NodeKey>,
+    edges: Vec<(i64, u32, f64)>,
+    in_start: Vec<u32>,
+    fill: Vec<u32>,
+    in_edges: Vec<(i64, f64)>,
+    required: Vec<bool>,
+    stack: Vec<usize>,
+    ready: Vec<bool>,
+    order: Vec<usize>,
+    pending: Vec<usize>,
+    layer: Vec<usize>,
+    slot_of_node: Vec<u32>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
+}
+
+/// Replaces the contents of `v` with `items`, keeping its allocation.
+fn refill<T>(v: &mut Vec<T>, items: impl IntoIterator<Item = T>) {
+    v.clear();
+    v.extend(items);
 }
 
 impl FeedForwardNetwork {
@@ -75,9 +107,31 @@ impl FeedForwardNetwork {
     /// layer), computed here on flat arrays because this runs once per genome and
     /// generation.
     pub fn create(genome: &Genome, config: &Config) -> Result<Self, NetworkError> {
+        SCRATCH.with_borrow_mut(|scratch| Self::create_in(genome, config, scratch))
+    }
+
+    fn create_in(
+        genome: &Genome,
+        config: &Config,
+        scratch: &mut Scratch,
+    ) -> Result<Self, NetworkError> {
+        let Scratch {
+            node_keys,
+            edges,
+            in_start,
+            fill,
+            in_edges,
+            required,
+            stack,
+            ready,
+            order,
+            pending,
+            layer,
+            slot_of_node,
+        } = scratch;
         let gc = &config.genome;
         let n_in = gc.num_inputs;
-        let node_keys: Vec<NodeKey> = genome.nodes.keys().copied().collect();
+        refill(node_keys, genome.nodes.keys().copied());
         let index_of = |k: NodeKey| node_keys.binary_search(&k).ok();
         for o in 0..gc.num_outputs as NodeKey {
             if index_of(o).is_none() {
@@ -87,7 +141,7 @@ impl FeedForwardNetwork {
         let n = node_keys.len();
 
         // Enabled edges in key order; a source is `-(input index) - 1` or a node index.
-        let mut edges: Vec<(i64, u32, f64)> = Vec::with_capacity(genome.connections.len());
+        edges.clear();
         for c in genome.connections.values().filter(|c| c.enabled) {
             let (a, b) = c.key;
             let dst = index_of(b).ok_or(NetworkError::UnknownNode {
@@ -105,27 +159,25 @@ impl FeedForwardNetwork {
             edges.push((src, dst as u32, c.weight));
         }
         // Incoming edges per node (CSR), each node's in key order.
-        let mut in_start = vec![0u32; n + 1];
-        for &(_, dst, _) in &edges {
+        refill(in_start, std::iter::repeat_n(0u32, n + 1));
+        for &(_, dst, _) in edges.iter() {
             in_start[dst as usize + 1] += 1;
         }
         for i in 0..n {
             in_start[i + 1] += in_start[i];
         }
-        let mut fill = in_start.clone();
-        let mut in_edges: Vec<(i64, f64)> = vec![(0, 0.0); edges.len()];
-        for &(src, dst, w) in &edges {
+        refill(fill, in_start.iter().copied());
+        refill(in_edges, std::iter::repeat_n((0, 0.0), edges.len()));
+        for &(src, dst, w) in edges.iter() {
             in_edges[fill[dst as usize] as usize] = (src, w);
             fill[dst as usize] += 1;
         }
         let incoming = |i: usize| &in_edges[in_start[i] as usize..in_start[i + 1] as usize];
 
         // Required: the outputs and every node with a path to one.
-        let mut required = vec![false; n];
-        let mut stack: Vec<usize> = (0..gc.num_outputs as NodeKey)
-            .filter_map(index_of)
-            .collect();
-        for &o in &stack {
+        refill(required, std::iter::repeat_n(false, n));
+        refill(stack, (0..gc.num_outputs as NodeKey).filter_map(index_of));
+        for &o in stack.iter() {
             required[o] = true;
         }
         while let Some(i) = stack.pop() {
@@ -141,18 +193,18 @@ impl FeedForwardNetwork {
         // `orphan_nodes = skip` (0.92) such nodes are never ready, so nothing that
         // depends on them is evaluated either, and an output left out reads 0.0.
         let bias_neurons = gc.orphan_nodes == OrphanNodes::Bias;
-        let mut ready = vec![false; n];
-        let mut order: Vec<usize> = Vec::with_capacity(n);
+        refill(ready, std::iter::repeat_n(false, n));
+        order.clear();
         for i in 0..n {
             if required[i] && incoming(i).is_empty() && bias_neurons {
                 ready[i] = true;
                 order.push(i);
             }
         }
-        let mut pending: Vec<usize> = (0..n)
-            .filter(|&i| required[i] && !ready[i] && !incoming(i).is_empty())
-            .collect();
-        let mut layer = Vec::new();
+        refill(
+            pending,
+            (0..n).filter(|&i| required[i] && !ready[i] && !incoming(i).is_empty()),
+        );
         loop {
             layer.clear();
             layer.extend(pending.iter().copied().filter(|&i| {
@@ -163,32 +215,30 @@ impl FeedForwardNetwork {
             if layer.is_empty() {
                 break;
             }
-            for &i in &layer {
+            for &i in layer.iter() {
                 ready[i] = true;
             }
             pending.retain(|&i| !ready[i]);
-            order.extend_from_slice(&layer);
+            order.extend_from_slice(layer);
         }
 
         // Slots: inputs (-1 → 0, -2 → 1, …), outputs, then evaluated hidden nodes.
-        let mut slot_keys: Vec<NodeKey> = gc.input_keys();
-        slot_keys.extend(gc.output_keys());
-        let mut slot_of_node = vec![u32::MAX; n];
+        let mut slots = n_in + gc.num_outputs;
+        refill(slot_of_node, std::iter::repeat_n(u32::MAX, n));
         for (i, &k) in node_keys.iter().enumerate() {
             if gc.is_output(k) {
                 slot_of_node[i] = (n_in as NodeKey + k) as u32;
             }
         }
-        for &i in &order {
+        for &i in order.iter() {
             if slot_of_node[i] == u32::MAX {
-                slot_of_node[i] = slot_keys.len() as u32;
-                slot_keys.push(node_keys[i]);
+                slot_of_node[i] = slots as u32;
+                slots += 1;
             }
         }
-
         let mut evals = Vec::with_capacity(order.len());
         let mut links = Vec::with_capacity(edges.len());
-        for &i in &order {
+        for &i in order.iter() {
             let node = &genome.nodes[&node_keys[i]];
             let start = links.len() as u32;
             let from_inputs = incoming(i).iter().take_while(|&&(src, _)| src < 0).count();
@@ -205,6 +255,7 @@ impl FeedForwardNetwork {
                 });
             }
             evals.push(NodeEval {
+                key: node_keys[i],
                 slot: slot_of_node[i],
                 links_start: start,
                 inputs_end: start + from_inputs as u32,
@@ -215,14 +266,12 @@ impl FeedForwardNetwork {
                 aggregation: node.aggregation,
             });
         }
-        let output_slots = (0..gc.num_outputs).map(|o| (n_in + o) as u32).collect();
         Ok(Self {
             num_inputs: n_in,
-            output_slots,
+            num_outputs: gc.num_outputs,
             evals,
             links,
-            values: vec![0.0; slot_keys.len()],
-            slot_keys,
+            values: vec![0.0; slots],
         })
     }
 
@@ -236,10 +285,10 @@ impl FeedForwardNetwork {
                 got: inputs.len(),
             });
         }
-        if outputs.len() != self.output_slots.len() {
+        if outputs.len() != self.num_outputs {
             return Err(NetworkError::WrongLength {
                 what: "outputs",
-                expected: self.output_slots.len(),
+                expected: self.num_outputs,
                 got: outputs.len(),
             });
         }
@@ -277,15 +326,14 @@ impl FeedForwardNetwork {
             };
             self.values[e.slot as usize] = e.activation.apply(e.bias + e.response * agg);
         }
-        for (o, &slot) in outputs.iter_mut().zip(&self.output_slots) {
-            *o = self.values[slot as usize];
-        }
+        let n_in = self.num_inputs;
+        outputs.copy_from_slice(&self.values[n_in..n_in + self.num_outputs]);
         Ok(())
     }
 
     /// Convenience: activates and returns the outputs in a new `Vec`.
     pub fn activate_to_vec(&mut self, inputs: &[f64]) -> Result<Vec<f64>, NetworkError> {
-        let mut out = vec![0.0; self.output_slots.len()];
+        let mut out = vec![0.0; self.num_outputs];
         self.activate(inputs, &mut out)?;
         Ok(out)
     }
@@ -297,12 +345,12 @@ impl FeedForwardNetwork {
 
     /// Number of outputs.
     pub fn num_outputs(&self) -> usize {
-        self.output_slots.len()
+        self.num_outputs
     }
 
     /// The node keys evaluated, in evaluation order.
     pub fn evaluation_order(&self) -> impl Iterator<Item = NodeKey> + '_ {
-        self.evals.iter().map(|e| self.slot_keys[e.slot as usize])
+        self.evals.iter().map(|e| e.key)
     }
 
     /// Number of links (enabled connections actually used).
