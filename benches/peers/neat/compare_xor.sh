@@ -31,8 +31,9 @@ for line in "$ours" "$ours_092" "$peer"; do
   echo "| $(field "$line" impl) | $(field "$line" seeds) | $(field "$line" solved) | $(field "$line" median_generations) | $(field "$line" ms_per_generation) |"
 done
 ratio="$(python3 -c "print(f'{$(field "$peer" ms_per_generation) / $(field "$ours" ms_per_generation):.0f}')")"
+ratio_092="$(python3 -c "print(f'{$(field "$peer" ms_per_generation) / $(field "$ours_092" ms_per_generation):.1f}')")"
 echo
-echo "time per generation: neat-python / neat-core = ${ratio}x"
+echo "time per generation: neat-python / neat-core = ${ratio}x (default), ${ratio_092}x (orphan_nodes = skip)"
 
 tmp="$(mktemp -d)"
 echo "$ours" > "$tmp/ours"; echo "$ours_092" > "$tmp/ours_092"; echo "$peer" > "$tmp/peer"
