@@ -109,24 +109,47 @@ impl SpeciesSet {
                 assignments.push((sid, i, vec![i]));
             }
         }
+        // Children of one species are bred (and keyed) together, so the species the previous
+        // genome joined is tried first: its small distance then prunes the other species'
+        // merges early. The choice stays the first closest species in creation order, as
+        // without the hint: an earlier species equal to the hint's distance still wins.
+        let mut hint: Option<usize> = None;
         for &i in &order {
             if !unspeciated[i] {
                 continue;
             }
             let g = &population[i].1;
-            let mut best: Option<(f64, usize)> = None;
-            for (slot, (_, rep, _)) in assignments.iter().enumerate() {
-                let bound = best.map_or(threshold, |(bd, _)| bd);
-                if let Some(d) = population[*rep].1.distance_below(g, gc, bound) {
+            let distance = |slot: usize, bound: f64| {
+                population[assignments[slot].1]
+                    .1
+                    .distance_below(g, gc, bound)
+            };
+            let mut best: Option<(f64, usize)> =
+                hint.and_then(|h| distance(h, threshold).map(|d| (d, h)));
+            for slot in 0..assignments.len() {
+                if Some(slot) == hint {
+                    continue;
+                }
+                let bound = match best {
+                    None => threshold,
+                    // `d < next_up(bd)` is `d <= bd`: a tie with a later slot goes to this one.
+                    Some((bd, bs)) if slot < bs => bd.next_up(),
+                    Some((bd, _)) => bd,
+                };
+                if let Some(d) = distance(slot, bound) {
                     best = Some((d, slot));
                 }
             }
             match best {
-                Some((_, slot)) => assignments[slot].2.push(i),
+                Some((_, slot)) => {
+                    assignments[slot].2.push(i);
+                    hint = Some(slot);
+                }
                 None => {
                     let sid = self.next_species_key;
                     self.next_species_key += 1;
                     assignments.push((sid, i, vec![i]));
+                    hint = Some(assignments.len() - 1);
                 }
             }
         }
@@ -192,6 +215,19 @@ mod tests {
         // 1.9 is 0.95 from 0.0 (joins 1); 5.0 founds 2; 5.5 joins 2.
         assert_eq!(groups, vec![vec![1, 2, 3], vec![4, 5]]);
         assert_eq!(set.species_of(5), Some(2));
+    }
+
+    #[test]
+    fn a_tie_goes_to_the_older_species_even_after_the_hint() {
+        let mut config = Config::xor();
+        config.species_set.compatibility_threshold = 1.0;
+        // 0.0 founds species 1, 2.0 (distance 1.0) founds 2, 1.8 joins 2 (the hint for the
+        // next genome); 1.0 is 0.5 from both representatives and joins species 1.
+        let pop = population(&config, &[0.0, 2.0, 1.8, 1.0]);
+        let mut set = SpeciesSet::new();
+        set.speciate(&config, &pop, 0);
+        let groups: Vec<Vec<GenomeKey>> = set.species.values().map(|s| s.members.clone()).collect();
+        assert_eq!(groups, vec![vec![1, 4], vec![2, 3]]);
     }
 
     #[test]
