@@ -62,7 +62,8 @@ pub fn required_for_output(
 /// incoming connection are "bias neurons" and form the first layer (they output
 /// `act(bias)`); then each layer holds the required nodes all of whose sources are
 /// inputs or in earlier layers. 0.92 instead never evaluated such nodes nor anything
-/// depending on them, leaving outputs stuck at 0. Nodes on a cycle are never placed.
+/// depending on them, leaving outputs stuck at 0 ([`crate::OrphanNodes::Skip`], which only
+/// [`crate::FeedForwardNetwork`] follows). Nodes on a cycle are never placed.
 pub fn feed_forward_layers(
     inputs: &[NodeKey],
     outputs: &[NodeKey],

@@ -105,7 +105,8 @@ impl FeedForwardNetwork {
     /// `FeedForwardNetwork.create`), over enabled connections only. The evaluation
     /// order is [`crate::graphs::feed_forward_layers`]' (layers in turn, ascending keys within a
     /// layer), computed here on flat arrays because this runs once per genome and
-    /// generation.
+    /// generation. With `orphan_nodes = skip` it leaves out the bias neurons and every node
+    /// that depends on one (neat-python 0.92); `feed_forward_layers` is always 2.0's rule.
     pub fn create(genome: &Genome, config: &Config) -> Result<Self, NetworkError> {
         SCRATCH.with_borrow_mut(|scratch| Self::create_in(genome, config, scratch))
     }
