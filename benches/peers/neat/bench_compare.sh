@@ -13,6 +13,6 @@ fi
 echo "== neat-python 0.92 =="
 "$VENV/bin/python" "$ROOT/benches/peers/neat/bench_neat_python.py" "$ROOT/crates/neat-core/configs/thesis-neat.ini"
 echo "== neat-core (criterion; median in the middle of each 'time:' triple) =="
-cargo bench -q -p neat-core --bench activate --bench reproduce -- --noplot 2>&1 | grep -E "^(activate|reproduce|speciate|tanh|libm)|time:"
+cargo bench -q -p neat-core --bench activate --bench reproduce -- --noplot 2>&1 | grep -E "^(activate|reproduce|speciate|tanh|libm|genes)|time:"
 echo "== neat-python 0.92 (again, to show drift under load) =="
 "$VENV/bin/python" "$ROOT/benches/peers/neat/bench_neat_python.py" "$ROOT/crates/neat-core/configs/thesis-neat.ini"

@@ -1,9 +1,11 @@
 """neat-python timings of the operations neat-core's criterion benches measure:
 activate() of the same two 12-input/2-output genomes (crates/neat-core/benches/
 activate.rs) and one reproduce + speciate generation with the thesis config at
-population 30 and 150 after 20 warm-up generations (benches/reproduce.rs).
+population 30 and 150 after 20 warm-up generations (benches/reproduce.rs), for the
+population of seed 1 and summed over those of seeds 1..10.
 Usage: python bench_neat_python.py THESIS_NEAT_INI"""
 import copy
+import itertools
 import random
 import statistics
 import sys
@@ -78,19 +80,48 @@ def main():
         print("metric=activate/{} seconds={:.9g}".format(name, t))
     for pop_size in (30, 150):
         config.pop_size = pop_size
-        config.genome_config.node_indexer = None
-        random.seed(1)
-        p = neat.Population(config)
-        p.run(fitness, 20)
-        fitness(list(p.population.items()), config)
-        times = []
-        for _ in range(30):
-            population, species = copy.deepcopy((p.population, p.species))
-            t0 = timeit.default_timer()
-            new = p.reproduction.reproduce(config, species, pop_size, p.generation)
-            species.speciate(config, new, p.generation)
-            times.append(timeit.default_timer() - t0)
-        print("metric=reproduce_speciate/pop{} seconds={:.9g}".format(pop_size, statistics.median(times)))
+        p = grown(config, 1)
+        print("genes/seed1/pop{} nodes={:.2f} connections={:.2f}".format(pop_size, *genes_per_genome([p])))
+        print("metric=reproduce_speciate/pop{} seconds={:.9g}".format(pop_size, generation_time(config, p)))
+        # One generation of each of the populations of seeds 1..10, summed: one seed's
+        # genomes can be far from the typical size (see benches/reproduce.rs).
+        ps = [grown(config, seed) for seed in range(1, 11)]
+        print("genes/seeds1-10/pop{} nodes={:.2f} connections={:.2f}".format(pop_size, *genes_per_genome(ps)))
+        total = sum(generation_time(config, p) for p in ps)
+        print("metric=reproduce_speciate_seeds1-10/pop{} seconds={:.9g}".format(pop_size, total))
+
+
+def grown(config, seed):
+    """The evaluated population of `seed` after 20 generations."""
+    config.genome_config.node_indexer = None
+    random.seed(seed)
+    p = neat.Population(config)
+    p.run(fitness, 20)
+    fitness(list(p.population.items()), config)
+    # Hidden-node keys are a counter in the (shared) genome config: keep this run's.
+    indexer = config.genome_config.node_indexer
+    p.next_node_key = next(indexer) if indexer is not None else None
+    return p
+
+
+def generation_time(config, p):
+    """Median over 30 repetitions of one reproduce + speciate, each on a fresh deep copy."""
+    times = []
+    for _ in range(30):
+        if p.next_node_key is not None:
+            config.genome_config.node_indexer = itertools.count(p.next_node_key)
+        population, species = copy.deepcopy((p.population, p.species))
+        t0 = timeit.default_timer()
+        new = p.reproduction.reproduce(config, species, config.pop_size, p.generation)
+        species.speciate(config, new, p.generation)
+        times.append(timeit.default_timer() - t0)
+    return statistics.median(times)
+
+
+def genes_per_genome(populations):
+    genomes = [g for p in populations for g in p.population.values()]
+    return (sum(len(g.nodes) for g in genomes) / len(genomes),
+            sum(len(g.connections) for g in genomes) / len(genomes))
 
 
 if __name__ == "__main__":
