@@ -223,3 +223,36 @@ fn stats_reporter_records_each_generation() {
         p.best_genome().unwrap().fitness
     );
 }
+
+/// FNV-1a, 64 bits: a stable digest of a run's bytes.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// The exact runs of this version, pinned: a change that alters any random draw, its
+/// order or any arithmetic fails here, and with it the promise that a committed run
+/// (docs/results) replays bit for bit. Speed-ups must keep these digests; a deliberate
+/// change of the stream updates them and says so in docs/neat.md.
+#[test]
+fn the_random_stream_is_pinned() {
+    let mut config = Config::thesis_neat();
+    config.neat.pop_size = 150;
+    let mut p = Population::new(config, 1);
+    let sum_of_weights = |g: &Genome, _: &Config| -> f64 {
+        g.connections
+            .values()
+            .filter(|c| c.enabled)
+            .map(|c| c.weight)
+            .sum()
+    };
+    p.run(|g, c| evaluate_serial(g, c, &sum_of_weights), 20)
+        .unwrap();
+    let digests = [fnv1a(&bytes(&p)), fnv1a(&bytes(&run_serial(7, 12)))];
+    assert_eq!(
+        digests,
+        [0x1114_601a_4164_2319, 0xe79a_35e7_3c84_dcc0],
+        "digests {digests:x?}"
+    );
+}
