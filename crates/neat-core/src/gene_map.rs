@@ -18,9 +18,23 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 /// An ordered map stored as a key-sorted vector (keys unique). Iteration is in
 /// ascending key order, as `BTreeMap`'s, and every method named like a `BTreeMap`
 /// method behaves like it.
-#[derive(Clone, PartialEq, Eq, Hash)]
+#[derive(PartialEq, Eq, Hash)]
 pub struct GeneMap<K, V> {
     entries: Vec<(K, V)>,
+}
+
+/// A clone keeps the original's capacity: the room left for the genes mutations add
+/// (see [`GeneMap::copy_from`]) survives copying a population.
+impl<K: Clone, V: Clone> Clone for GeneMap<K, V> {
+    fn clone(&self) -> Self {
+        let mut entries = Vec::with_capacity(self.entries.capacity());
+        entries.extend_from_slice(&self.entries);
+        Self { entries }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.entries.clone_from(&source.entries);
+    }
 }
 
 impl<K, V> Default for GeneMap<K, V> {
@@ -48,6 +62,20 @@ impl<K, V> GeneMap<K, V> {
         Self {
             entries: Vec::with_capacity(n),
         }
+    }
+
+    /// Makes this map a copy of `other` with room for `extra` more genes, reusing this
+    /// map's allocation: a child's genes are copied from a parent into the memory of a
+    /// genome that died, and the insertions its mutations make right after (add node, add
+    /// connection) do not reallocate.
+    pub fn copy_from(&mut self, other: &Self, extra: usize)
+    where
+        K: Clone,
+        V: Clone,
+    {
+        self.entries.clear();
+        self.entries.reserve(other.entries.len() + extra);
+        self.entries.extend_from_slice(&other.entries);
     }
 
     /// Number of genes.

@@ -16,7 +16,7 @@ pub type NodeKey = i64;
 pub type ConnectionKey = (NodeKey, NodeKey);
 
 /// A hidden or output node.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NodeGene {
     pub key: NodeKey,
     pub bias: f64,
@@ -54,8 +54,8 @@ impl NodeGene {
     pub fn crossover(&self, other: &NodeGene, rng: &mut NeatRng) -> NodeGene {
         NodeGene {
             key: self.key,
-            bias: pick(rng, self.bias, other.bias),
-            response: pick(rng, self.response, other.response),
+            bias: pick_f64(rng, self.bias, other.bias),
+            response: pick_f64(rng, self.response, other.response),
             activation: pick(rng, self.activation, other.activation),
             aggregation: pick(rng, self.aggregation, other.aggregation),
         }
@@ -74,7 +74,7 @@ impl NodeGene {
 }
 
 /// A connection between two nodes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ConnectionGene {
     pub key: ConnectionKey,
     pub weight: f64,
@@ -103,7 +103,7 @@ impl ConnectionGene {
     pub fn crossover(&self, other: &ConnectionGene, rng: &mut NeatRng) -> ConnectionGene {
         ConnectionGene {
             key: self.key,
-            weight: pick(rng, self.weight, other.weight),
+            weight: pick_f64(rng, self.weight, other.weight),
             enabled: pick(rng, self.enabled, other.enabled),
         }
     }
@@ -152,9 +152,18 @@ pub(crate) fn connection_distance(
     d * weight_coefficient
 }
 
+/// `mine` if `rand() > 0.5`, else `theirs`. A coin flip cannot be predicted, so it is a
+/// select (a conditional move) rather than a branch that mispredicts every other gene.
 #[inline]
 fn pick<T>(rng: &mut NeatRng, mine: T, theirs: T) -> T {
-    if rng.uniform() > 0.5 { mine } else { theirs }
+    std::hint::select_unpredictable(rng.uniform() > 0.5, mine, theirs)
+}
+
+/// [`pick`] for a float, selected as bits: x86 has no conditional move for float
+/// registers, and LLVM lowers a float select to a branch.
+#[inline]
+fn pick_f64(rng: &mut NeatRng, mine: f64, theirs: f64) -> f64 {
+    f64::from_bits(pick(rng, mine.to_bits(), theirs.to_bits()))
 }
 
 #[cfg(test)]

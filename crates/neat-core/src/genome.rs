@@ -201,6 +201,14 @@ impl Genome {
         genome2: &Genome,
         rng: &mut NeatRng,
     ) -> Genome {
+        let mut child = Genome::empty(key);
+        child.become_child_of(genome1, genome2, rng);
+        child
+    }
+
+    /// [`Genome::crossover`] into this genome, keeping its key and reusing its memory
+    /// (reproduction breeds children into the genomes of the generation that died).
+    pub fn become_child_of(&mut self, genome1: &Genome, genome2: &Genome, rng: &mut NeatRng) {
         let f1 = genome1.fitness.unwrap_or(f64::NEG_INFINITY);
         let f2 = genome2.fitness.unwrap_or(f64::NEG_INFINITY);
         let (p1, p2) = if f1 > f2 {
@@ -209,26 +217,24 @@ impl Genome {
             (genome2, genome1)
         };
         // Copy the fitter parent's genes (one sorted vector each), then cross the
-        // homologous genes in place, walking both key-sorted vectors together.
-        let mut child = Genome {
-            key,
-            nodes: p1.nodes.clone(),
-            connections: p1.connections.clone(),
-            fitness: None,
-        };
+        // homologous genes in place, walking both key-sorted vectors together. The room
+        // is what the structural mutations that follow add at most: add node (one node,
+        // two connections) and add connection (one).
+        self.nodes.copy_from(&p1.nodes, 1);
+        self.connections.copy_from(&p1.connections, 3);
+        self.fitness = None;
         cross_homologous(
-            &mut child.connections,
+            &mut self.connections,
             &p2.connections,
             |c1, c2, rng| c1.crossover(c2, rng),
             rng,
         );
         cross_homologous(
-            &mut child.nodes,
+            &mut self.nodes,
             &p2.nodes,
             |n1, n2, rng| n1.crossover(n2, rng),
             rng,
         );
-        child
     }
 
     /// neat-python's `mutate`: the structural phase (four independent trials, or one
@@ -526,7 +532,7 @@ impl Genome {
                 if g.creates_cycle(key) {
                     return Err(GenomeError::Cycle { genome, key });
                 }
-                g.connections.insert(key, self.connections[&key].clone());
+                g.connections.insert(key, self.connections[&key]);
             }
         }
         Ok(())
@@ -645,8 +651,8 @@ mod tests {
     fn genome(key: GenomeKey, nodes: &[NodeGene], conns: &[ConnectionGene]) -> Genome {
         Genome {
             key,
-            nodes: nodes.iter().map(|n| (n.key, n.clone())).collect(),
-            connections: conns.iter().map(|c| (c.key, c.clone())).collect(),
+            nodes: nodes.iter().map(|n| (n.key, *n)).collect(),
+            connections: conns.iter().map(|c| (c.key, *c)).collect(),
             fitness: None,
         }
     }

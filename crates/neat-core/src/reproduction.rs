@@ -83,6 +83,10 @@ impl Reproduction {
             .collect();
         let mut by_key: HashMap<GenomeKey, Genome, KeyHash> = population.into_iter().collect();
 
+        // Genomes of this generation that will not be elites, once they can no longer be
+        // parents: children are bred into their memory (one allocation fewer per gene map;
+        // the genes are copied in all the same).
+        let mut dead: Vec<Genome> = Vec::new();
         let mut remaining = Vec::new();
         let mut all_fitnesses = Vec::new();
         for (sid, stagnant) in stagnation::update(config, species_set, &fitness_of, generation) {
@@ -91,6 +95,7 @@ impl Reproduction {
                     .species
                     .remove(&sid)
                     .expect("species from update");
+                dead.extend(s.members.iter().filter_map(|k| by_key.remove(k)));
                 for r in reporters.iter_mut() {
                     r.species_stagnant(sid, &s);
                 }
@@ -155,19 +160,31 @@ impl Reproduction {
                 new_population.push((k, Genome::empty(k)));
                 spawn = spawn.saturating_sub(1);
             }
+            let cutoff = ((rc.survival_threshold * old.len() as f64).ceil() as usize).max(2);
+            // Neither elites nor parents: dead now.
+            let keep = if spawn == 0 {
+                rc.elitism
+            } else {
+                cutoff.max(rc.elitism)
+            };
+            dead.extend(old.iter().skip(keep).filter_map(|(k, _)| by_key.remove(k)));
             if spawn == 0 {
                 continue;
             }
-            let cutoff = ((rc.survival_threshold * old.len() as f64).ceil() as usize).max(2);
             old.truncate(cutoff);
             for _ in 0..spawn {
                 let p1 = old[rng.below(old.len())].0;
                 let p2 = old[rng.below(old.len())].0;
                 let key = self.next_genome_key();
-                let mut child = Genome::crossover(key, &by_key[&p1], &by_key[&p2], rng);
+                let mut child = dead.pop().unwrap_or_else(|| Genome::empty(key));
+                child.key = key;
+                child.become_child_of(&by_key[&p1], &by_key[&p2], rng);
                 child.mutate(&config.genome, &mut self.node_indexer, rng);
                 new_population.push((key, child));
             }
+            // The parents that are not elites are dead too, once their children are born.
+            let elites = rc.elitism.min(old.len());
+            dead.extend(old[elites..].iter().filter_map(|(k, _)| by_key.remove(k)));
         }
         for (slot, k) in elite_slots {
             new_population[slot].1 = by_key.remove(&k).expect("elites are members");

@@ -192,10 +192,7 @@ mod tests {
                 let mut g = base.clone();
                 g.key = i as GenomeKey + 1;
                 for c in g.connections.values_mut() {
-                    *c = ConnectionGene {
-                        weight: w,
-                        ..c.clone()
-                    };
+                    *c = ConnectionGene { weight: w, ..*c };
                 }
                 (g.key, g)
             })
@@ -248,5 +245,21 @@ mod tests {
         set.speciate(&config, &next, 1);
         assert_eq!(set.species[&1].members, vec![11]);
         assert_eq!(set.species[&2].members, vec![12]);
+    }
+
+    #[test]
+    fn a_representative_tie_goes_to_the_first_genome_in_key_order() {
+        let mut config = Config::xor();
+        config.species_set.compatibility_threshold = 1.0;
+        let mut set = SpeciesSet::new();
+        // Genome 2 (weights 4.0) represents species 2 and survives as an elite; genome 1 of
+        // the next generation is its exact copy. Both are at distance 0 from the old
+        // representative: the one first in key order, genome 1, must become the new one.
+        set.speciate(&config, &population(&config, &[0.0, 4.0]), 0);
+        assert_eq!(set.species[&2].representative.key, 2);
+        set.speciate(&config, &population(&config, &[4.0, 4.0, 0.0]), 1);
+        assert_eq!(set.species[&1].members, vec![3]);
+        assert_eq!(set.species[&2].representative.key, 1);
+        assert_eq!(set.species[&2].members, vec![1, 2]);
     }
 }
