@@ -3,7 +3,10 @@ activate() of the same two 12-input/2-output genomes (crates/neat-core/benches/
 activate.rs) and one reproduce + speciate generation with the thesis config at
 population 30 and 150 after 20 warm-up generations (benches/reproduce.rs), for the
 population of seed 1 and summed over those of seeds 1..10.
-Usage: python bench_neat_python.py THESIS_NEAT_INI"""
+Usage: python bench_neat_python.py THESIS_NEAT_INI
+       python bench_neat_python.py THESIS_NEAT_INI reproduce POP_SIZE SEEDS
+(the second form: only reproduce + speciate summed over seeds 1..SEEDS, as neat-core's
+example reproduce_time prints it)"""
 import copy
 import itertools
 import random
@@ -72,6 +75,15 @@ def main():
     path = sys.argv[1]
     config = neat.Config(neat.DefaultGenome, neat.DefaultReproduction,
                          neat.DefaultSpeciesSet, neat.DefaultStagnation, path)
+    if sys.argv[2:3] == ["reproduce"]:
+        config.pop_size, seeds = int(sys.argv[3]), int(sys.argv[4])
+        ps = [grown(config, seed) for seed in range(1, seeds + 1)]
+        print("genes/seeds1-{}/pop{} nodes={:.2f} connections={:.2f}".format(
+            seeds, config.pop_size, *genes_per_genome(ps)))
+        total = sum(generation_time(config, p) for p in ps)
+        print("metric=reproduce_speciate_seeds1-{}/pop{} seconds={:.9g}".format(
+            seeds, config.pop_size, total))
+        return
     import math
     inputs = [math.sin(i * 0.37) for i in range(12)]
     for name, g in [("direct_12x2", direct_genome()), ("hidden10_conn40", hidden_genome())]:

@@ -2,6 +2,8 @@
 //! config (`initial_connection`), crossover, structural and attribute mutation, and the
 //! compatibility distance used for speciation.
 
+use std::cell::RefCell;
+
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -380,13 +382,14 @@ impl Genome {
         config: &GenomeConfig,
         rng: &mut NeatRng,
     ) -> Option<NodeKey> {
-        let available: Vec<NodeKey> = self
-            .nodes
-            .keys()
-            .copied()
-            .filter(|&k| !config.is_output(k))
-            .collect();
-        let &del = rng.choose(&available)?;
+        // A uniform pick among the non-output nodes, as `choice` of their list (the same
+        // draw), without building the list.
+        let hidden = || self.nodes.keys().copied().filter(|&k| !config.is_output(k));
+        let count = hidden().count();
+        if count == 0 {
+            return None;
+        }
+        let del = hidden().nth(rng.below(count)).expect("index below count");
         self.connections.retain(|&(a, b), _| a != del && b != del);
         self.nodes.remove(&del);
         Some(del)
@@ -409,24 +412,32 @@ impl Genome {
         if i == o {
             return true;
         }
-        // Genomes are small: a vector beats a set here.
-        let mut visited = vec![o];
-        let mut stack = vec![o];
-        while let Some(n) = stack.pop() {
-            for (&(_, next), _) in self
-                .connections
-                .range((n, NodeKey::MIN)..=(n, NodeKey::MAX))
-            {
-                if next == i {
-                    return true;
-                }
-                if !visited.contains(&next) {
-                    visited.push(next);
-                    stack.push(next);
+        // Breadth-first from `o`; the nodes reached so far are also the work list. Genomes
+        // are small: a vector beats a set, and one per thread is reused (this runs for
+        // half the children of every generation).
+        thread_local! {
+            static REACHED: RefCell<Vec<NodeKey>> = const { RefCell::new(Vec::new()) };
+        }
+        REACHED.with_borrow_mut(|reached| {
+            reached.clear();
+            reached.push(o);
+            let mut next_unexplored = 0;
+            while let Some(&n) = reached.get(next_unexplored) {
+                next_unexplored += 1;
+                for (&(_, next), _) in self
+                    .connections
+                    .range((n, NodeKey::MIN)..=(n, NodeKey::MAX))
+                {
+                    if next == i {
+                        return true;
+                    }
+                    if !reached.contains(&next) {
+                        reached.push(next);
+                    }
                 }
             }
-        }
-        false
+            false
+        })
     }
 
     /// The compatibility distance (neat-python's `distance`): node and connection

@@ -1,0 +1,55 @@
+//! How genomes grow: mean node and connection genes per genome and the species count
+//! after `gens` generations of the thesis config (fitness: sum of enabled weights, as the
+//! reproduce bench), over seeds 1..=`seeds`: mean, median and standard deviation across
+//! seeds. benches/peers/neat/growth_neat_python.py prints the same for neat-python, to
+//! check that structural mutation and selection grow genomes alike.
+//! `cargo run -p neat-core --release --example growth -- [pop_size] [gens] [seeds]`
+use neat_core::{Config, Genome, Population};
+
+fn fitness(g: &Genome, _: &Config) -> f64 {
+    g.connections
+        .values()
+        .filter(|c| c.enabled)
+        .map(|c| c.weight)
+        .sum()
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let pop_size: usize = args.next().map_or(Ok(150), |s| s.parse())?;
+    let gens: usize = args.next().map_or(Ok(20), |s| s.parse())?;
+    let seeds: u64 = args.next().map_or(Ok(60), |s| s.parse())?;
+    let mut config = Config::thesis_neat();
+    config.neat.pop_size = pop_size;
+    let mut rows: Vec<[f64; 4]> = Vec::new();
+    for seed in 1..=seeds {
+        let mut pop = Population::new(config.clone(), seed);
+        pop.run(
+            |gs, cfg| neat_core::parallel::evaluate_serial(gs, cfg, &fitness),
+            gens,
+        )?;
+        let genomes = pop.genomes();
+        let n = genomes.len() as f64;
+        let per_genome = |f: &dyn Fn(&Genome) -> usize| {
+            genomes.iter().map(|(_, g)| f(g)).sum::<usize>() as f64 / n
+        };
+        rows.push([
+            per_genome(&|g| g.nodes.len()),
+            per_genome(&|g| g.connections.len()),
+            per_genome(&|g| g.size().1),
+            pop.species().species.len() as f64,
+        ]);
+    }
+    for (i, name) in ["nodes", "connections", "enabled", "species"]
+        .iter()
+        .enumerate()
+    {
+        let mut v: Vec<f64> = rows.iter().map(|r| r[i]).collect();
+        v.sort_by(f64::total_cmp);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
+        let median = (v[(v.len() - 1) / 2] + v[v.len() / 2]) / 2.0;
+        println!("{name} mean={mean:.2} median={median:.2} sd={sd:.2} seeds={seeds}");
+    }
+    Ok(())
+}
