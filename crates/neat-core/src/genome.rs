@@ -857,6 +857,40 @@ mod tests {
     }
 
     #[test]
+    fn a_child_bred_into_a_dead_genome_is_the_same_child() {
+        let mut a = genome(
+            1,
+            &[node(0, 0.5), node(3, 0.1)],
+            &[conn(-1, 3, 1.0), conn(3, 0, 0.3)],
+        );
+        let mut b = genome(
+            2,
+            &[node(0, 1.0), node(3, 0.2)],
+            &[conn(-1, 3, -1.0), conn(3, 0, 2.0)],
+        );
+        a.fitness = Some(2.0);
+        b.fitness = Some(1.0);
+        // A dead genome with other genes, more of them, and a fitness.
+        let mut dead = genome(
+            7,
+            &[node(0, 9.0), node(5, 9.0), node(6, 9.0)],
+            &[
+                conn(-1, 5, 9.0),
+                conn(5, 6, 9.0),
+                conn(6, 0, 9.0),
+                conn(-2, 0, 9.0),
+            ],
+        );
+        dead.fitness = Some(5.0);
+        for seed in 0..20 {
+            let fresh = Genome::crossover(7, &a, &b, &mut NeatRng::seed_from_u64(seed));
+            let mut reused = dead.clone();
+            reused.become_child_of(&a, &b, &mut NeatRng::seed_from_u64(seed));
+            assert_eq!(reused, fresh);
+        }
+    }
+
+    #[test]
     fn validate_catches_bad_genomes() {
         let cfg = Config::xor().genome;
         let g = genome(1, &[], &[]);
