@@ -204,13 +204,20 @@ impl Genome {
         rng: &mut NeatRng,
     ) -> Genome {
         let mut child = Genome::empty(key);
-        child.become_child_of(genome1, genome2, rng);
+        child.become_child_of(key, genome1, genome2, rng);
         child
     }
 
-    /// [`Genome::crossover`] into this genome, keeping its key and reusing its memory
-    /// (reproduction breeds children into the genomes of the generation that died).
-    pub fn become_child_of(&mut self, genome1: &Genome, genome2: &Genome, rng: &mut NeatRng) {
+    /// [`Genome::crossover`] into this genome, reusing its memory: afterwards it is the
+    /// child with key `key`, nothing of its old genes or fitness left (reproduction
+    /// breeds children into the genomes of the generation that died).
+    pub fn become_child_of(
+        &mut self,
+        key: GenomeKey,
+        genome1: &Genome,
+        genome2: &Genome,
+        rng: &mut NeatRng,
+    ) {
         let f1 = genome1.fitness.unwrap_or(f64::NEG_INFINITY);
         let f2 = genome2.fitness.unwrap_or(f64::NEG_INFINITY);
         let (p1, p2) = if f1 > f2 {
@@ -222,6 +229,7 @@ impl Genome {
         // homologous genes in place, walking both key-sorted vectors together. The room
         // is what the structural mutations that follow add at most: add node (one node,
         // two connections) and add connection (one).
+        self.key = key;
         self.nodes.copy_from(&p1.nodes, 1);
         self.connections.copy_from(&p1.connections, 3);
         self.fitness = None;
@@ -870,9 +878,9 @@ mod tests {
         );
         a.fitness = Some(2.0);
         b.fitness = Some(1.0);
-        // A dead genome with other genes, more of them, and a fitness.
+        // A dead genome with another key, other genes, more of them, and a fitness.
         let mut dead = genome(
-            7,
+            99,
             &[node(0, 9.0), node(5, 9.0), node(6, 9.0)],
             &[
                 conn(-1, 5, 9.0),
@@ -885,7 +893,7 @@ mod tests {
         for seed in 0..20 {
             let fresh = Genome::crossover(7, &a, &b, &mut NeatRng::seed_from_u64(seed));
             let mut reused = dead.clone();
-            reused.become_child_of(&a, &b, &mut NeatRng::seed_from_u64(seed));
+            reused.become_child_of(7, &a, &b, &mut NeatRng::seed_from_u64(seed));
             assert_eq!(reused, fresh);
         }
     }

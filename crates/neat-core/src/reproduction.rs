@@ -177,8 +177,7 @@ impl Reproduction {
                 let p2 = old[rng.below(old.len())].0;
                 let key = self.next_genome_key();
                 let mut child = dead.pop().unwrap_or_else(|| Genome::empty(key));
-                child.key = key;
-                child.become_child_of(&by_key[&p1], &by_key[&p2], rng);
+                child.become_child_of(key, &by_key[&p1], &by_key[&p2], rng);
                 child.mutate(&config.genome, &mut self.node_indexer, rng);
                 new_population.push((key, child));
             }
