@@ -16,75 +16,21 @@ use std::time::{Duration, Instant};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use neat_core::checkpoint::PopulationState;
 use neat_core::rng::NeatRng;
-use neat_core::{Config, Genome, Population, SpeciesSet};
 
-fn fitness(g: &Genome, _: &Config) -> f64 {
-    g.connections
-        .values()
-        .filter(|c| c.enabled)
-        .map(|c| c.weight)
-        .sum::<f64>()
-}
-
-/// The evaluated population of `seed` after 20 generations.
-fn grown(config: &Config, seed: u64) -> PopulationState {
-    let mut pop = Population::new(config.clone(), seed);
-    pop.run(
-        |gs, cfg| neat_core::parallel::evaluate_serial(gs, cfg, &fitness),
-        20,
-    )
-    .unwrap();
-    let mut state = pop.state();
-    neat_core::parallel::evaluate_serial(&mut state.population, config, &fitness);
-    state
-}
-
-/// One generation from `state`: reproduce then speciate, on a fresh copy.
-fn generation(
-    config: &Config,
-    state: &PopulationState,
-) -> impl FnOnce() -> (Vec<(u64, Genome)>, SpeciesSet) + use<> {
-    let (genomes, mut species, mut repro, mut rng) = (
-        state.population.clone(),
-        state.species.clone(),
-        state.reproduction.clone(),
-        NeatRng::from_state(&state.rng),
-    );
-    let (config, generation) = (config.clone(), state.generation);
-    move || {
-        let next = repro.reproduce(
-            &config,
-            &mut species,
-            genomes,
-            generation,
-            &mut rng,
-            &mut [],
-        );
-        species.speciate(&config, &next, generation);
-        (next, species)
-    }
-}
-
-/// Mean node and connection genes per genome over `states`.
-fn genes_per_genome(states: &[PopulationState]) -> (f64, f64) {
-    let genomes = states.iter().flat_map(|s| &s.population);
-    let n = genomes.clone().count() as f64;
-    let nodes: usize = genomes.clone().map(|(_, g)| g.nodes.len()).sum();
-    let conns: usize = genomes.map(|(_, g)| g.connections.len()).sum();
-    (nodes as f64 / n, conns as f64 / n)
-}
+#[path = "../examples/thesis_generation/mod.rs"]
+mod thesis_generation;
+use thesis_generation::{NextGeneration, config, genes_per_genome, grown};
 
 fn bench(c: &mut Criterion) {
     for pop_size in [30usize, 150] {
-        let mut config = Config::thesis_neat();
-        config.neat.pop_size = pop_size;
-        let state = grown(&config, 1);
+        let config = config(pop_size);
+        let state = grown(&config, 1, 20).unwrap();
         let (nodes, conns) = genes_per_genome(std::slice::from_ref(&state));
         println!("genes/seed1/pop{pop_size} nodes={nodes:.2} connections={conns:.2}");
         c.bench_function(&format!("reproduce_speciate/pop{pop_size}"), |b| {
             b.iter_batched(
-                || generation(&config, &state),
-                |run| black_box(run()),
+                || NextGeneration::of(&state),
+                |next| black_box(next.run(&config)),
                 // The copy is made right before each timed generation, as the Python
                 // side's deepcopy (and as in a run, where the population was just
                 // evaluated); batched setup would time populations gone cold in cache.
@@ -92,7 +38,9 @@ fn bench(c: &mut Criterion) {
             )
         });
 
-        let states: Vec<PopulationState> = (1..=10).map(|seed| grown(&config, seed)).collect();
+        let states: Vec<PopulationState> = (1..=10)
+            .map(|seed| grown(&config, seed, 20).unwrap())
+            .collect();
         let (nodes, conns) = genes_per_genome(&states);
         println!("genes/seeds1-10/pop{pop_size} nodes={nodes:.2} connections={conns:.2}");
         c.bench_function(
@@ -104,9 +52,9 @@ fn bench(c: &mut Criterion) {
                     let mut total = Duration::ZERO;
                     for _ in 0..iters {
                         for s in &states {
-                            let run = generation(&config, s);
+                            let next = NextGeneration::of(s);
                             let start = Instant::now();
-                            let out = black_box(run());
+                            let out = black_box(next.run(&config));
                             total += start.elapsed();
                             drop(out);
                         }

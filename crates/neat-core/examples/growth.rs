@@ -4,40 +4,30 @@
 //! seeds. benches/peers/neat/growth_neat_python.py prints the same for neat-python, to
 //! check that structural mutation and selection grow genomes alike.
 //! `cargo run -p neat-core --release --example growth -- [pop_size] [gens] [seeds]`
-use neat_core::{Config, Genome, Population};
-
-fn fitness(g: &Genome, _: &Config) -> f64 {
-    g.connections
-        .values()
-        .filter(|c| c.enabled)
-        .map(|c| c.weight)
-        .sum()
-}
+mod thesis_generation;
+use thesis_generation::{config, genes_per_genome, grown};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let pop_size: usize = args.next().map_or(Ok(150), |s| s.parse())?;
     let gens: usize = args.next().map_or(Ok(20), |s| s.parse())?;
     let seeds: u64 = args.next().map_or(Ok(60), |s| s.parse())?;
-    let mut config = Config::thesis_neat();
-    config.neat.pop_size = pop_size;
+    let config = config(pop_size);
     let mut rows: Vec<[f64; 4]> = Vec::new();
     for seed in 1..=seeds {
-        let mut pop = Population::new(config.clone(), seed);
-        pop.run(
-            |gs, cfg| neat_core::parallel::evaluate_serial(gs, cfg, &fitness),
-            gens,
-        )?;
-        let genomes = pop.genomes();
-        let n = genomes.len() as f64;
-        let per_genome = |f: &dyn Fn(&Genome) -> usize| {
-            genomes.iter().map(|(_, g)| f(g)).sum::<usize>() as f64 / n
-        };
+        let state = grown(&config, seed, gens)?;
+        let (nodes, connections) = genes_per_genome(std::slice::from_ref(&state));
+        let enabled = state
+            .population
+            .iter()
+            .map(|(_, g)| g.size().1)
+            .sum::<usize>() as f64
+            / state.population.len() as f64;
         rows.push([
-            per_genome(&|g| g.nodes.len()),
-            per_genome(&|g| g.connections.len()),
-            per_genome(&|g| g.size().1),
-            pop.species().species.len() as f64,
+            nodes,
+            connections,
+            enabled,
+            state.species.species.len() as f64,
         ]);
     }
     for (i, name) in ["nodes", "connections", "enabled", "species"]
