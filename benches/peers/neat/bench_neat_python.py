@@ -103,12 +103,12 @@ def main():
         print("metric=reproduce_speciate_seeds1-10/pop{} seconds={:.9g}".format(pop_size, total))
 
 
-def grown(config, seed):
-    """The evaluated population of `seed` after 20 generations."""
+def grown(config, seed, generations=20):
+    """The evaluated population of `seed` after `generations` generations."""
     config.genome_config.node_indexer = None
     random.seed(seed)
     p = neat.Population(config)
-    p.run(fitness, 20)
+    p.run(fitness, generations)
     fitness(list(p.population.items()), config)
     # Hidden-node keys are a counter in the (shared) genome config: keep this run's.
     indexer = config.genome_config.node_indexer

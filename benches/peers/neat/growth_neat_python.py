@@ -2,19 +2,14 @@
 genes per genome and the species count after GENS generations of the thesis config
 (fitness: sum of enabled weights), over seeds 1..SEEDS: mean, median, standard deviation.
 Usage: python growth_neat_python.py THESIS_NEAT_INI [POP_SIZE=150] [GENS=20] [SEEDS=60]"""
-import random
+import os
 import statistics
 import sys
-import warnings
 
 import neat
 
-warnings.simplefilter("ignore")
-
-
-def fitness(genomes, config):
-    for _, g in genomes:
-        g.fitness = sum(c.weight for c in g.connections.values() if c.enabled)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_neat_python import grown  # noqa: E402  (the same workload as the benches)
 
 
 def main():
@@ -27,10 +22,7 @@ def main():
     config.pop_size = pop_size
     rows = []
     for seed in range(1, seeds + 1):
-        random.seed(seed)
-        config.genome_config.node_indexer = None
-        p = neat.Population(config)
-        p.run(fitness, gens)
+        p = grown(config, seed, gens)
         gs = list(p.population.values())
         rows.append((sum(len(g.nodes) for g in gs) / len(gs),
                      sum(len(g.connections) for g in gs) / len(gs),
