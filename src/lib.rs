@@ -4,6 +4,8 @@
 //! - [`laptimes`]: the lap-time table (thesis Table 5) as Markdown and CSV.
 //! - [`plot`]: learning curves as PNG (thesis Figures 16, 18, 22, 23).
 //! - [`run`]: one experiment end to end (the examples and `erl-racing train`).
+//! - [`study`]: many seeds of several learners, aggregated per learner and track.
+//! - [`task`]: the racing task as a named preset (`thesis-text`, `laps`).
 //! - [`train`]: NEAT, DDPG, ERL and iterative ERL training runs on the racing task.
 //! - [`run_dir`]: a run's directory: config, manifest, log, checkpoints, results.
 //! - [`saved_agent`]: a trained agent read back from its run directory.
@@ -34,4 +36,6 @@ pub mod run;
 pub mod run_dir;
 pub mod saved_agent;
 pub mod selection;
+pub mod study;
+pub mod task;
 pub mod train;

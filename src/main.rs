@@ -42,9 +42,27 @@ enum Command {
     },
     /// Train all four learners side by side, race the reference bot, and write the
     /// combined lap-time table and learning curves (the thesis's Table 5 and Figure 23).
+    ///
+    /// With --seeds, a study instead: every learner of --learners on every seed, --jobs
+    /// runs at a time, each resumable, then `aggregate.md`/`.csv` in --out (default
+    /// runs/study): laps finished out of N seeds, median, best and IQR per track.
     Compare {
         #[command(flatten)]
         run: RunArgs,
+        /// Seeds of a study: `1-5`, `1,3,7` or a mix.
+        #[arg(long)]
+        seeds: Option<erl_racing::study::SeedList>,
+        /// The learners of a study.
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            default_value = "neat,ddpg,erl"
+        )]
+        learners: Vec<run::LearnerKind>,
+        /// Runs of a study trained at a time (each NEAT run also races in parallel).
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
     },
     /// Drive the agent saved in a run directory: one lap of each thesis track on the
     /// embedded simulator, or one lap on an SCR server (real TORCS) with --link.
@@ -161,7 +179,17 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", markdown_table(&trained.laps));
             Ok(())
         }
-        Command::Compare { run } => {
+        Command::Compare {
+            run,
+            seeds: Some(seeds),
+            learners,
+            jobs,
+        } => {
+            let rows = run::study(&run, &seeds.0, &learners, jobs)?;
+            print!("{}", erl_racing::study::markdown(&rows));
+            Ok(())
+        }
+        Command::Compare { run, .. } => {
             print!("{}", markdown_table(&run::compare(&run)?));
             Ok(())
         }

@@ -13,6 +13,7 @@ use scr_env::{EnvError, EpisodeStats, Link, RacingEnv};
 pub struct RacingTask<L> {
     env: RacingEnv<L>,
     finished: FinishedEpisodes,
+    reward_scale: f32,
 }
 
 /// The statistics of the episodes a [`RacingTask`] finished, in order, readable while a
@@ -33,7 +34,15 @@ impl<L: Link> RacingTask<L> {
         Self {
             env,
             finished: FinishedEpisodes::default(),
+            reward_scale: 1.0,
         }
+    }
+
+    /// Multiplies the rewards the learner sees by `scale` (the episode statistics keep
+    /// the environment's own reward).
+    pub fn with_reward_scale(mut self, scale: f32) -> Self {
+        self.reward_scale = scale;
+        self
     }
 
     /// The statistics of the oldest finished episode not taken yet.
@@ -78,7 +87,7 @@ impl<L: Link> ContinuousEnv for RacingTask<L> {
         }
         Ok(Step {
             obs: step.observation,
-            reward: step.reward as f32,
+            reward: step.reward as f32 * self.reward_scale,
             terminated: step.terminated,
             truncated: step.truncated,
         })

@@ -17,6 +17,7 @@ use crate::plot::{Curve, learning_curves};
 use crate::progress::TrainingProgress;
 use crate::run_dir::RunDir;
 use crate::saved_agent::{Pick, SavedAgent, run_label};
+use crate::task::TaskPreset;
 use crate::train::ddpg::DdpgExperiment;
 use crate::train::erl::ErlExperiment;
 use crate::train::iterative::IterativeExperiment;
@@ -31,6 +32,11 @@ pub struct RunArgs {
     /// Master seed: the same seed gives the same run.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The task: `laps` (episodes that hold a lap, grid starts, scaled DDPG rewards, a
+    /// step budget and a collapse guard) or `thesis-text` (the thesis's text literally:
+    /// 1000-step episodes from random starts at rest). docs/reproducing.md says why.
+    #[arg(long, value_enum, default_value_t = TaskPreset::Laps)]
+    pub task: TaskPreset,
     /// Run directory (default: runs/<algorithm>-seed<seed>).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -56,6 +62,7 @@ impl RunArgs {
         Self {
             episodes: 2500,
             seed,
+            task: TaskPreset::Laps,
             out: None,
             resume: false,
             link: LinkSpec::Embedded,
@@ -93,6 +100,7 @@ pub struct Trained {
 /// Trains NEAT (Appendix A) and evaluates its best genome.
 pub fn neat(args: &RunArgs) -> Result<Trained> {
     let mut wanted = NeatExperiment::thesis(args.seed);
+    wanted.experiment.set_task(args.task);
     wanted.experiment.episodes = args.episodes;
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("neat"), "neat", args.seed, wanted, args.resume)?;
@@ -105,6 +113,7 @@ pub fn neat(args: &RunArgs) -> Result<Trained> {
 /// Trains DDPG (Appendix B) and evaluates its actor, acting without exploration.
 pub fn ddpg(args: &RunArgs) -> Result<Trained> {
     let mut wanted = DdpgExperiment::thesis(args.seed);
+    wanted.experiment.set_task(args.task);
     wanted.experiment.episodes = args.episodes;
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("ddpg"), "ddpg", args.seed, wanted, args.resume)?;
@@ -118,6 +127,7 @@ pub fn ddpg(args: &RunArgs) -> Result<Trained> {
 /// the trained actor.
 pub fn erl(args: &RunArgs) -> Result<Trained> {
     let mut wanted = ErlExperiment::thesis(args.seed).with_episodes(args.episodes)?;
+    wanted.experiment.set_task(args.task);
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("erl"), "erl", args.seed, wanted, args.resume)?;
     let mut progress = args.progress("ERL", exp.experiment.episodes, &dir)?;
@@ -129,6 +139,7 @@ pub fn erl(args: &RunArgs) -> Result<Trained> {
 /// Trains iterative ERL (three rounds of NEAT → DDPG) and evaluates the last actor.
 pub fn erl_iterative(args: &RunArgs) -> Result<Trained> {
     let mut wanted = IterativeExperiment::thesis(args.seed).with_episodes(args.episodes);
+    wanted.experiment.set_task(args.task);
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(
         args.dir("erl-iterative"),
@@ -269,4 +280,112 @@ pub fn compare(args: &RunArgs) -> Result<Vec<LapResult>> {
     )
     .map_err(|e| anyhow::anyhow!("cannot draw the learning curves: {e}"))?;
     Ok(laps)
+}
+
+/// The learners a study (`compare --seeds`) can train, by their `--learners` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LearnerKind {
+    /// NEAT (Appendix A).
+    Neat,
+    /// DDPG (Appendix B).
+    Ddpg,
+    /// Sequential ERL (Appendix C, then B).
+    Erl,
+    /// Iterative ERL (rounds of NEAT → DDPG).
+    ErlIterative,
+}
+
+impl LearnerKind {
+    /// The name of its run directories (`<name>-seed<S>`).
+    pub fn name(self) -> &'static str {
+        match self {
+            LearnerKind::Neat => "neat",
+            LearnerKind::Ddpg => "ddpg",
+            LearnerKind::Erl => "erl",
+            LearnerKind::ErlIterative => "erl-iterative",
+        }
+    }
+
+    /// Trains it with `args`.
+    pub fn train(self, args: &RunArgs) -> Result<Trained> {
+        match self {
+            LearnerKind::Neat => neat(args),
+            LearnerKind::Ddpg => ddpg(args),
+            LearnerKind::Erl => erl(args),
+            LearnerKind::ErlIterative => erl_iterative(args),
+        }
+    }
+}
+
+/// Many seeds of several learners: each `(learner, seed)` trained in
+/// `<out>/<learner>-seed<S>` (`out` defaults to `runs/study`), `jobs` runs at a time. A run
+/// directory that holds a finished run is read, not trained again, and an unfinished one
+/// is resumed, so an interrupted study continues where it stopped. Writes
+/// `<out>/aggregate.md` and `aggregate.csv` ([`crate::study`]) over the runs that
+/// finished, with the bot's laps beside them, and returns the rows.
+pub fn study(
+    args: &RunArgs,
+    seeds: &[u64],
+    learners: &[LearnerKind],
+    jobs: usize,
+) -> Result<Vec<crate::study::AggregateRow>> {
+    use crate::study::{SeedRun, aggregate, run_in_parallel};
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs/study"));
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let work: Vec<(LearnerKind, u64)> = seeds
+        .iter()
+        .flat_map(|&s| learners.iter().map(move |&l| (l, s)))
+        .collect();
+    let results = run_in_parallel(work, jobs, |(learner, seed)| -> Result<SeedRun> {
+        let dir = out.join(format!("{}-seed{seed}", learner.name()));
+        let manifest = dir.join("manifest.toml");
+        let finished = manifest.exists()
+            && RunDir::read::<toml::Value>(&dir).is_ok_and(|(m, _)| m.finished.is_some());
+        if !finished {
+            let mut run = args.clone();
+            run.seed = seed;
+            run.out = Some(dir.clone());
+            run.resume = manifest.exists();
+            learner
+                .train(&run)
+                .with_context(|| format!("the {} run of seed {seed}", learner.name()))?;
+        }
+        Ok(SeedRun {
+            learner: run_label(&dir)?,
+            seed,
+            dir,
+        })
+    });
+    let mut runs = Vec::new();
+    for result in results {
+        match result {
+            Ok(run) => runs.push(run),
+            Err(e) => eprintln!("erl-racing: {e:#}"),
+        }
+    }
+    if runs.is_empty() {
+        anyhow::bail!("no run of the study finished");
+    }
+    let mut rows = aggregate(&runs)?;
+    for name in THESIS_TRACKS {
+        let bot = bot_lap(&Track::builtin(name)?);
+        rows.push(crate::study::AggregateRow {
+            learner: bot.agent.clone(),
+            track: bot.track.clone(),
+            seeds: 1,
+            finished: usize::from(bot.lap_time_s.is_some()),
+            median_s: bot.lap_time_s,
+            best_s: bot.lap_time_s,
+            q1_s: bot.lap_time_s,
+            q3_s: bot.lap_time_s,
+            first_lap_episode: None,
+            seeds_with_selection_lap: 0,
+            wall_clock_s: None,
+        });
+    }
+    crate::study::write(&out, &rows)?;
+    Ok(rows)
 }

@@ -66,6 +66,11 @@ pub struct Manifest {
     pub sessions: u32,
     /// Host name and core count.
     pub machine: String,
+    /// burn's kernels in the build that trained the run: `portable` (the default build:
+    /// the same sums on every x86-64 with AVX2) or `fast` (feature `fast-kernels`: SIMD,
+    /// AVX-512 where the CPU has it, so another run on such a CPU).
+    #[serde(default = "unrecorded")]
+    pub kernels: String,
     /// The command line of the first session.
     pub command: String,
 }
@@ -118,6 +123,7 @@ impl RunDir {
             finished: None,
             sessions: 1,
             machine: machine(),
+            kernels: kernels().to_owned(),
             command: std::env::args().collect::<Vec<_>>().join(" "),
         };
         write_toml(&config_path, &config)?;
@@ -201,6 +207,19 @@ fn git_revision() -> String {
         .and_then(|o| String::from_utf8(o.stdout).ok())
         .map(|s| s.trim().to_owned())
         .unwrap_or_else(|| "unknown".to_owned())
+}
+
+/// What [`Manifest::kernels`] says of this build.
+pub fn kernels() -> &'static str {
+    if cfg!(feature = "fast-kernels") {
+        "fast"
+    } else {
+        "portable"
+    }
+}
+
+fn unrecorded() -> String {
+    "unrecorded".to_owned()
 }
 
 fn machine() -> String {

@@ -165,7 +165,8 @@ pub fn train(
         ),
     };
     keep_logged(dir, progress.episodes_done)?;
-    let mut env = RacingTask::new(exp.experiment.make_env()?);
+    let mut env = RacingTask::new(exp.experiment.make_env()?)
+        .with_reward_scale(exp.experiment.task.reward_scale());
     let finished = env.finished_episodes();
     let mut log = dir.episode_log()?;
     let started = Instant::now();

@@ -4,10 +4,12 @@
 //! - [`ddpg`]: DDPG (thesis §3.4, Appendix B), one update per environment step.
 //! - [`erl`]: sequential ERL (thesis §3.5, Appendix C then B): NEAT, convert, DDPG.
 //! - [`iterative`]: iterative ERL (the thesis's future work), round after round.
+//! - [`collapse`]: the DDPG stages' collapse guard.
 //!
 //! A stage (`neat`, `ddpg`) keeps `checkpoint.<stage>` and `progress-<stage>.toml`, so an
 //! ERL run holds both side by side and resumes in whichever stage it stopped.
 
+pub mod collapse;
 pub mod ddpg;
 pub mod erl;
 pub mod iterative;
@@ -16,9 +18,7 @@ pub mod neat;
 use std::time::Instant;
 
 use anyhow::Context;
-use scr_env::{
-    EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, Starts, UdpConfig, UdpLink,
-};
+use scr_env::{EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, UdpConfig, UdpLink};
 use scr_sim::track::Track;
 use scr_sim::world::SimConfig;
 use serde::{Deserialize, Serialize};
@@ -27,6 +27,7 @@ use crate::atomic::write_atomic;
 use crate::episode_log::{EpisodeLog, EpisodeRecord};
 use crate::link::LinkSpec;
 use crate::run_dir::RunDir;
+use crate::task::TaskPreset;
 
 /// What every experiment shares: where it trains, how long, and the task.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,20 +41,37 @@ pub struct Experiment {
     /// Where the car drives: the embedded simulator, or an SCR server over UDP.
     #[serde(default)]
     pub link: LinkSpec,
+    /// The named task the environment and starts come from ([`TaskPreset`]); runs
+    /// written before presets existed are the thesis's text.
+    #[serde(default)]
+    pub task: TaskPreset,
     /// The task: observation, reward, termination (thesis §3.6–3.8, §4.2).
     pub env: EnvConfig,
 }
 
 impl Experiment {
-    /// The thesis's setup: e-track-2, 2500 episodes, the thesis's task, seed `seed`.
+    /// The thesis's setup: e-track-2, 2500 episodes, the thesis's task read literally,
+    /// seed `seed`.
     pub fn thesis(seed: u64) -> Self {
+        Self::with_task(seed, TaskPreset::ThesisText)
+    }
+
+    /// The thesis's setup with the task `task`.
+    pub fn with_task(seed: u64, task: TaskPreset) -> Self {
         Self {
             track: "e-track-2".to_owned(),
             episodes: 2500,
             seed,
             link: LinkSpec::Embedded,
-            env: EnvConfig::thesis(),
+            task,
+            env: task.env(),
         }
+    }
+
+    /// Switches to the task `task` (its environment with it).
+    pub fn set_task(&mut self, task: TaskPreset) {
+        self.task = task;
+        self.env = task.env();
     }
 
     /// A training environment: the embedded simulator with random starts, or the SCR
@@ -62,7 +80,11 @@ impl Experiment {
         let link: Box<dyn Link + Send> = match &self.link {
             LinkSpec::Embedded => {
                 let track = Track::builtin(&self.track)?;
-                Box::new(SimLink::new(track, SimConfig::default(), Starts::Random))
+                Box::new(SimLink::new(
+                    track,
+                    SimConfig::default(),
+                    self.task.starts(),
+                ))
             }
             LinkSpec::Udp(host_port) => Box::new(UdpLink::connect(udp_config(host_port)?)?),
         };
@@ -90,6 +112,9 @@ pub fn udp_config(host_port: &str) -> Result<UdpConfig, scr_env::EnvError> {
 pub(crate) struct StageProgress {
     /// Episodes of this stage whose results are in the checkpoint and in `episodes.csv`.
     pub(crate) episodes_done: u64,
+    /// Environment steps of those episodes (the DDPG stages' step budget counts them).
+    #[serde(default)]
+    pub(crate) steps_done: u64,
     /// Wall-clock seconds spent in this stage over all sessions.
     pub(crate) wall_clock_s: f64,
 }

@@ -68,6 +68,7 @@ pub fn train(
             Population::new(config.clone(), exp.experiment.seed),
             StageProgress {
                 episodes_done: 0,
+                steps_done: 0,
                 wall_clock_s: 0.0,
             },
         ),

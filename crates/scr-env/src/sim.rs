@@ -10,6 +10,7 @@ use std::sync::Arc;
 use scr_proto::{Action, SensorFrame, Strictness};
 use scr_sim::track::Track;
 use scr_sim::world::{SimConfig, Simulation, Start};
+use serde::{Deserialize, Serialize};
 
 use crate::EnvError;
 use crate::env::{EnvConfig, RacingEnv};
@@ -17,7 +18,8 @@ use crate::link::{Link, Tick};
 use crate::vector::VecEnv;
 
 /// Where each episode on the embedded simulator starts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Starts {
     /// A random point along the lap and across the middle of the track, drawn from
     /// the seed given to `reset` (thesis §4.1: "stochastic starting positions").
@@ -26,6 +28,25 @@ pub enum Starts {
     /// The start in the simulator's [`SimConfig`] (its grid by default), every time;
     /// `reset`'s seed is ignored, as on a real server.
     Configured,
+    /// From the grid, at rest, when `reset`'s seed is a multiple of `grid_every`
+    /// (episode seeds are hashed, so about one episode in `grid_every`); otherwise as
+    /// [`Starts::Random`]. Grid starts let long episodes meet a lap's speeds where the
+    /// evaluation lap meets them.
+    Mixed {
+        /// One grid start in this many episodes, on average (`0` or `1`: every one).
+        grid_every: u32,
+    },
+}
+
+impl Starts {
+    /// Whether an episode reset with `seed` starts from the grid.
+    pub fn from_grid(self, seed: u64) -> bool {
+        match self {
+            Starts::Random => false,
+            Starts::Configured => true,
+            Starts::Mixed { grid_every } => seed % u64::from(grid_every.max(1)) == 0,
+        }
+    }
 }
 
 /// scr-sim in process.
@@ -93,6 +114,8 @@ impl Link for SimLink {
         match self.starts {
             Starts::Random => self.world.reset(Start::Random { seed }),
             Starts::Configured => self.world.restart(),
+            Starts::Mixed { .. } if self.starts.from_grid(seed) => self.world.reset(Start::Grid),
+            Starts::Mixed { .. } => self.world.reset(Start::Random { seed }),
         }
         self.race_over = false;
         self.read_sensors(frame)
@@ -144,5 +167,41 @@ impl VecEnv<SimLink> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         Self::new(envs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn first_frame(starts: Starts, seed: u64) -> SensorFrame {
+        let mut link = SimLink::builtin("e-track-5").unwrap();
+        link.starts = starts;
+        let mut frame = SensorFrame::default();
+        link.reset(seed, &mut frame).unwrap();
+        frame
+    }
+
+    #[test]
+    fn mixed_starts_put_one_episode_in_n_on_the_grid() {
+        let mixed = Starts::Mixed { grid_every: 4 };
+        let grid = first_frame(Starts::Configured, 0);
+        let mut on_grid = 0;
+        for seed in [8_u64, 12, 400, 1_000_000] {
+            let f = first_frame(mixed, seed);
+            assert_eq!(f.dist_from_start, grid.dist_from_start, "seed {seed}");
+            assert_eq!(f.track_pos, grid.track_pos, "seed {seed}");
+            on_grid += 1;
+        }
+        for seed in [1_u64, 2, 3, 5, 7] {
+            let f = first_frame(mixed, seed);
+            assert_eq!(f, first_frame(Starts::Random, seed), "seed {seed}");
+            assert_ne!(f.dist_from_start, grid.dist_from_start, "seed {seed}");
+        }
+        assert_eq!(on_grid, 4);
+        let share = (0..10_000_u64).filter(|&s| mixed.from_grid(s)).count();
+        assert_eq!(share, 2500);
+        assert!(!Starts::Random.from_grid(0));
+        assert!(Starts::Mixed { grid_every: 0 }.from_grid(7));
     }
 }
