@@ -1,10 +1,13 @@
 //! Reference drivers: the built-in bot that knows the track (a racing line,
 //! a speed profile from curvature and grip, pure-pursuit steering, automatic
-//! gears) and the simple documented SCR driver of the TORCS reference runs.
+//! gears) and the simple documented SCR driver of the TORCS reference runs;
+//! and the open-loop off-road probe of the TORCS recordings
+//! ([`offroad_probe`]).
 //!
 //! Both drive from an SCR [`SensorFrame`] alone, so they run against real
 //! TORCS as well as against [`Simulation`](crate::world::Simulation).
 
+pub mod offroad_probe;
 pub mod racing_line;
 pub mod simple_driver;
 pub mod speed_profile;

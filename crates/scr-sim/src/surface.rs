@@ -1,14 +1,20 @@
 //! The seam between the track and the car: what a tyre touches.
 
-/// The ground under one contact point, as TORCS's `tTrackSurface` gives it.
+/// The ground under one contact point, as TORCS's `tTrackSurface` and
+/// `RtTrackHeightL` give it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Surface {
     /// Coulomb friction coefficient µ of the surface (TORCS `friction`).
     pub friction: f64,
     /// Rolling resistance coefficient (TORCS `rollingResistance`).
     pub rolling_resistance: f64,
-    /// Height of the ground at that point, metres.
+    /// Height of the ground at that point, metres, roughness included
+    /// (what `RtTrackHeightL` returns: the slope force reads it).
     pub height: f64,
+    /// The share of `height` that is surface roughness, metres (0 on a
+    /// smooth surface): the suspension feels it as a bump, the body does not
+    /// follow it.
+    pub roughness: f64,
 }
 
 /// Anything the car can drive on: the track, or an endless flat test ground.
@@ -25,5 +31,126 @@ pub struct FlatGround(pub Surface);
 impl Ground for FlatGround {
     fn surface_at(&self, _x: f64, _y: f64) -> Surface {
         self.0
+    }
+}
+
+/// TORCS's surface roughness (`rttrack.cpp` : RtTrackHeightL): the road
+/// height gains `kRoughness·sin(kRoughWaveLen·tr)·sin(kRoughWaveLen·lg)`,
+/// with `kRoughness = roughness/2` and `kRoughWaveLen = 2π/wavelength` as
+/// `track4.cpp` stores them, `tr` the distance from the right edge of the
+/// segment the point lies on and `lg` the metres from that segment's start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Roughness {
+    /// Half the file's `roughness`, m (TORCS `kRoughness`).
+    pub amplitude: f64,
+    /// `2π / roughness wavelength`, rad/m (TORCS `kRoughWaveLen`).
+    pub wave_number: f64,
+}
+
+impl Roughness {
+    /// From a track file's `roughness` (m) and `roughness wavelength` (m).
+    /// A wavelength that is not positive gives a smooth surface.
+    pub fn from_file(roughness: f64, wavelength: f64) -> Self {
+        if roughness == 0.0 || !roughness.is_finite() || !(wavelength > 0.0) {
+            return Self::SMOOTH;
+        }
+        Self {
+            amplitude: roughness / 2.0,
+            wave_number: std::f64::consts::TAU / wavelength,
+        }
+    }
+
+    /// No roughness at all.
+    pub const SMOOTH: Self = Self {
+        amplitude: 0.0,
+        wave_number: 0.0,
+    };
+
+    /// Whether the surface is smooth (no height offset anywhere).
+    #[inline]
+    pub fn is_smooth(&self) -> bool {
+        self.amplitude == 0.0
+    }
+
+    /// The height offset at `tr` metres from the segment's right edge and
+    /// `lg` metres from its start.
+    #[inline]
+    pub fn height(&self, tr: f64, lg: f64) -> f64 {
+        if self.is_smooth() {
+            return 0.0;
+        }
+        self.amplitude * sine(self.wave_number * tr) * sine(self.wave_number * lg)
+    }
+}
+
+/// `sin x` to about 1e-7 absolute for any finite `x`, without the library
+/// call: the physics asks for eight per 2 ms step on a rough surface, where
+/// `f64::sin` would cost a third of the step. (On an amplitude of at most a
+/// few centimetres the error is below a micrometre.) Deterministic: plain
+/// arithmetic, the same on every machine.
+#[inline]
+fn sine(x: f64) -> f64 {
+    use std::f64::consts::{FRAC_1_PI, PI};
+    // x = k·π + r with r in [−π/2, π/2]; sin x = (−1)^k · sin r.
+    let k = (x * FRAC_1_PI).round();
+    let r = x - k * PI;
+    let r2 = r * r;
+    // Taylor series to r¹³: error below (π/2)¹⁵/15! ≈ 6e-10.
+    let s = r
+        * (1.0
+            - r2 / 6.0
+                * (1.0
+                    - r2 / 20.0
+                        * (1.0
+                            - r2 / 42.0
+                                * (1.0 - r2 / 72.0 * (1.0 - r2 / 110.0 * (1.0 - r2 / 156.0))))));
+    if (k as i64) % 2 == 0 { s } else { -s }
+}
+
+/// An endless plane of one surface with TORCS's roughness, its "segment"
+/// starting at the origin and running along +x with its right edge on the
+/// x axis (`lg = x`, `tr = y`): the ground of the off-road tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoughGround {
+    /// Friction and rolling resistance (its `height` is the plane's height).
+    pub surface: Surface,
+    /// The roughness on top of it.
+    pub roughness: Roughness,
+}
+
+impl Ground for RoughGround {
+    fn surface_at(&self, x: f64, y: f64) -> Surface {
+        let bump = self.roughness.height(y, x);
+        Surface {
+            height: self.surface.height + bump,
+            roughness: bump,
+            ..self.surface
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Roughness, sine};
+
+    #[test]
+    fn the_fast_sine_is_within_1e_7_of_the_library_one() {
+        for i in -200_000..200_000 {
+            let x = i as f64 * 0.0123;
+            assert!((sine(x) - x.sin()).abs() < 1e-7, "x = {x}");
+        }
+    }
+
+    #[test]
+    fn roughness_halves_the_file_value_and_follows_the_wavelength() {
+        let r = Roughness::from_file(0.01, 0.5);
+        assert_eq!(r.amplitude, 0.005);
+        // Peaks at a quarter wavelength in both directions.
+        assert!((r.height(0.125, 0.125) - 0.005).abs() < 1e-9);
+        assert!((r.height(0.125, 0.375) + 0.005).abs() < 1e-9);
+        assert!(r.height(0.0, 0.3).abs() < 1e-12);
+        assert!(Roughness::from_file(0.0, 0.5).is_smooth());
+        assert!(Roughness::from_file(0.01, 0.0).is_smooth());
+        assert_eq!(Roughness::SMOOTH.height(1.0, 2.0), 0.0);
     }
 }

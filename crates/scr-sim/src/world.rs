@@ -428,7 +428,8 @@ impl Simulation {
         frame.speed_z = self.car.speed_z_kmh();
         frame.track_pos = here.track_pos;
         frame.wheel_spin_vel = self.car.wheel_spin_vel();
-        frame.z = self.car.z();
+        // scr_server: CG height minus RtTrackHeightL under the CG, roughness included.
+        frame.z = self.car.z() - self.track.roughness_at(here);
         let range = self.config.sensor_range;
         sensors::track_edges(&self.track, here, &self.angles, range, &mut frame.track);
         if self.focus_due {

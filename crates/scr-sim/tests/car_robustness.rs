@@ -10,6 +10,7 @@ const GRASS: Surface = Surface {
     friction: 0.4,
     rolling_resistance: 0.06,
     height: 0.0,
+    roughness: 0.0,
 };
 
 /// A deterministic, jumpy control sequence: full-lock steering reversals,

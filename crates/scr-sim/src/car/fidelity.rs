@@ -16,6 +16,7 @@ pub const FORZA_ROAD: Surface = Surface {
     friction: 1.1,
     rolling_resistance: 0.001,
     height: 0.0,
+    roughness: 0.0,
 };
 /// e-track-5's `asphalt-lines` (µ 1.2, rolling resistance 0.001), where the
 /// cornering runs were recorded.
@@ -23,12 +24,14 @@ pub const E_TRACK_5_ASPHALT: Surface = Surface {
     friction: 1.2,
     rolling_resistance: 0.001,
     height: 0.0,
+    roughness: 0.0,
 };
 /// e-track-2's `asphalt-e2-1` (µ 1.04, rolling resistance 0.021).
 pub const E_TRACK_2_ASPHALT: Surface = Surface {
     friction: 1.04,
     rolling_resistance: 0.021,
     height: 0.0,
+    roughness: 0.0,
 };
 
 /// TORCS's figures for car1-trb1 (torcs-reference/README.md, headline figures).

@@ -6,6 +6,8 @@
 //! - [`drivetrain`]: clutch and gearbox timing, rear limited-slip
 //!   differential, wheel spin and brakes.
 //! - [`aero`]: drag, ground-effect downforce and wings.
+//! - [`ride`]: the suspension's answer to surface roughness (springs,
+//!   dampers, wheel mass, heave, pitch and roll around the quasi-static loads).
 //! - [`steering`]: lock, rate limit, Ackermann.
 //! - [`controls`] / [`state`]: what the driver sends and what the car reports.
 //! - [`vehicle`]: the [`Car`] itself and its update order.
@@ -35,6 +37,7 @@ pub mod drivetrain;
 pub mod engine;
 pub mod fidelity;
 pub mod params;
+pub mod ride;
 pub mod state;
 pub mod steering;
 pub mod tyre;

@@ -7,6 +7,7 @@
 //! gravity: x forward, y left. Per-wheel arrays use TORCS order
 //! 0 = front-right, 1 = front-left, 2 = rear-right, 3 = rear-left.
 
+use super::ride::{DamperRate, Suspension};
 use super::tyre::TyreLaw;
 
 /// Standard gravity, `G` in `tgf.h`.
@@ -92,6 +93,9 @@ pub struct CarParams {
     pub wheel_rate: f64,
     /// Static wheel loads with the dry mass, N (simuv2 `weight0`).
     pub static_load: [f64; 4],
+    /// Dampers, wheel mass, course and body inertias: how the suspension
+    /// answers surface roughness (`Front/Rear Suspension`, `<wheel>/mass`).
+    pub suspension: Suspension,
 
     // ---- tyres and wheels --------------------------------------------------
     /// Rolling radius, m: `rim diameter/2 + tire width·tire height-width ratio`.
@@ -201,6 +205,22 @@ impl CarParams {
         let r_front = 18.0 * inch / 2.0 + 0.255 * 0.40;
         let r_rear = 18.0 * inch / 2.0 + 0.330 * 0.30;
         let camber = |deg: f64| 1.0 + 0.05 * (-18.0 * deg.to_radians()).sin();
+        // Dampers in lbs/in/s, read by TORCS as lbs/in/s × 0.45359/0.0254.
+        let damper = |slow: f64, fast: f64| DamperRate {
+            slow: slow * lbs / inch,
+            fast: fast * lbs / inch,
+            threshold: 0.5,
+        };
+        let body_height = 1.10; // Car/body height, for the roll and pitch inertias
+        let suspension = Suspension {
+            bellcrank,
+            bump: [damper(400.0, 60.0), damper(300.0, 60.0)],
+            rebound: [damper(300.0, 60.0), damper(400.0, 60.0)],
+            course: 0.2,
+            wheel_mass: 20.0,
+            roll_inertia: mass * (body_width * body_width + body_height * body_height) / 12.0,
+            pitch_inertia: mass * (body_length * body_length + body_height * body_height) / 12.0,
+        };
         let (cf, cr) = (camber(-4.0), camber(-3.0));
 
         // Brake System/max pressure 29000 kPa, front-rear brake repartition 0.54;
@@ -263,6 +283,7 @@ impl CarParams {
             ride_height: [0.09, 0.105],
             wheel_rate: spring * bellcrank * bellcrank,
             static_load,
+            suspension,
             wheel_radius: [r_front, r_front, r_rear, r_rear],
             tyre_mu: [1.6; 4],
             operating_load: static_load.map(|w| 1.2 * w),
@@ -338,6 +359,9 @@ mod tests {
             p.wheel_rate
         );
         assert!((p.camber_factor[0] - 1.0476).abs() < 1e-4);
+        assert!((p.suspension.bump[0].slow - 7143.3).abs() < 0.5);
+        assert!((p.suspension.roll_inertia - 476.6).abs() < 0.5);
+        assert!((p.suspension.pitch_inertia - 2073.9).abs() < 0.5);
         assert!((p.camber_factor[2] - 1.0405).abs() < 1e-4);
         assert!((p.driven_wheel_inertia[gear_slot(1)] - 1.555).abs() < 1e-3);
         assert!((p.driven_wheel_inertia[gear_slot(6)] - 1.392).abs() < 1e-3);

@@ -10,6 +10,7 @@ use super::controls::Controls;
 use super::drivetrain::{AxleInput, Gearbox, free_wheel, rear_differential};
 use super::engine::Engine;
 use super::params::{CarParams, G, REAR_LEFT, REAR_RIGHT};
+use super::ride::Ride;
 use super::state::CarState;
 use super::steering::{ackermann, rate_limited};
 use crate::surface::{Ground, Surface};
@@ -39,6 +40,8 @@ pub struct Car {
     force_raw_prev: [(f64, f64); 4],
     /// Ride height of each wheel, m.
     ride_height: [f64; 4],
+    /// The suspension's departure from the quasi-static loads on a rough road.
+    ride: Ride,
     /// Sum of the tyre forces along the body x axis in the last step, N.
     tyre_fx_sum: f64,
     /// Roll moment of the tyre side forces about the roll centres, last step, N·m.
@@ -87,6 +90,7 @@ impl Car {
             spin_raw_prev: [0.0; 4],
             force_raw_prev: [(0.0, 0.0); 4],
             ride_height,
+            ride: Ride::default(),
             tyre_fx_sum: 0.0,
             roll_moment: 0.0,
             z_world: None,
@@ -231,6 +235,12 @@ impl Car {
         for (i, &load) in fz.iter().enumerate() {
             self.ride_height[i] = self.ride_height_at(i, load);
         }
+        // Roughness: springs, dampers and wheels answer the bumps (the
+        // quasi-static loads come back unchanged on a smooth road).
+        let roughness = surface.map(|g| g.roughness);
+        let fz = self
+            .ride
+            .step(p, mass, &fz, &mut self.ride_height, &roughness);
         let s = &mut self.state;
         s.wheel_load = fz;
 
@@ -363,8 +373,12 @@ impl Car {
 
         self.tyre_fx_sum = fx_sum;
         self.roll_moment = roll_moment;
-        let road = 0.5 * (z_front + z_rear);
-        s.z = p.cg_height + self.ride_height.iter().sum::<f64>() / 4.0;
+        // The body rides on the smooth road; the roughness under the wheels
+        // moves it only through the suspension (its heave).
+        let smooth: [f64; 4] = std::array::from_fn(|i| surface[i].height - surface[i].roughness);
+        let road = 0.5 * (0.5 * (smooth[0] + smooth[1]) + 0.5 * (smooth[2] + smooth[3]));
+        let above_smooth = |i: usize| self.ride_height[i] + roughness[i];
+        s.z = p.cg_height + (0..4).map(above_smooth).sum::<f64>() / 4.0;
         let z_world = road + s.z;
         s.vz = self.z_world.map_or(0.0, |prev| (z_world - prev) / dt);
         self.z_world = Some(z_world);
@@ -413,7 +427,9 @@ impl Car {
         self.state.damage
     }
 
-    /// SCR `z`: CG height above the road under it, m (≈ 0.345 at rest).
+    /// CG height above the smooth road under it, m (≈ 0.345 at rest): SCR
+    /// `z` less the roughness under the CG, which only the track knows
+    /// ([`crate::world::Simulation`] subtracts it).
     pub fn z(&self) -> f64 {
         self.state.z
     }

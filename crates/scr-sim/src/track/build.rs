@@ -404,6 +404,7 @@ pub fn build(data: &TrackData) -> Result<Built, TrackError> {
                     side_end_width: ew,
                     side_surface: surface_id(&state.surface)?,
                     banked: state.banked,
+                    curb: state.border_style == "curb",
                     barrier_surface: surface_id(&state.barrier_surface)?,
                     barrier_normal: [0.0, 0.0],
                 };
@@ -447,6 +448,7 @@ const SIDE_ZERO: SideGeom = SideGeom {
     side_end_width: 0.0,
     side_surface: 0,
     banked: false,
+    curb: false,
     barrier_surface: 0,
     barrier_normal: [0.0, 0.0],
 };

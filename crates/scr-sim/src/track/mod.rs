@@ -33,7 +33,7 @@ pub use locate::TrackPosition;
 use piece::Banking;
 pub use piece::{LapZone, Piece, PieceKind, Side};
 
-use crate::surface::{Ground, Surface};
+use crate::surface::{Ground, Roughness, Surface};
 use locate::PieceIndex;
 
 /// SCR range-finder range (scr_server versions 2010–2013), metres.
@@ -54,6 +54,8 @@ pub struct Track {
     run_of: Vec<usize>,
     /// Banking of each piece, for the ground lookups.
     banking: Vec<Banking>,
+    /// Roughness of each surface, same order as `materials`.
+    roughness: Vec<Roughness>,
 }
 
 /// What lies under a point.
@@ -101,6 +103,11 @@ impl Track {
         let index = PieceIndex::new(&built.pieces);
         let (runs, run_of) = ray::merge_runs(&built.pieces);
         let banking = built.pieces.iter().map(Banking::of).collect();
+        let roughness = built
+            .materials
+            .iter()
+            .map(|m| Roughness::from_file(m.roughness, m.roughness_wavelength))
+            .collect();
         Ok(Track {
             data,
             pieces: built.pieces,
@@ -111,6 +118,7 @@ impl Track {
             runs,
             run_of,
             banking,
+            roughness,
         })
     }
 
@@ -360,9 +368,87 @@ impl Track {
         )
     }
 
-    /// Road height at a located point (elevation, banking; curbs ignored).
+    /// Road height at a located point (elevation, banking; curbs and
+    /// roughness left out: see [`Track::roughness_at`]).
     pub fn height_at(&self, pos: &TrackPosition) -> f64 {
         self.height_in(pos.piece, pos.to_start, pos.to_right)
+    }
+
+    /// The surface roughness's share of the road height at a located point,
+    /// metres: what `RtTrackHeightL` adds to [`Track::height_at`] there.
+    pub fn roughness_at(&self, pos: &TrackPosition) -> f64 {
+        let p = &self.pieces[pos.piece];
+        let ts = match p.kind {
+            PieceKind::Straight => pos.to_start,
+            _ => pos.to_start / p.radius,
+        };
+        let (zone, s) = self.zone_at(pos);
+        self.roughness_in(p, zone, s, ts, pos.to_start, pos.to_right)
+    }
+
+    /// TORCS's roughness term at a point of piece `p` in `zone` (surface
+    /// `s`): `tr` and `lg` are taken in the TORCS segment the point lies on
+    /// (the main piece, or its border or side), as `RtTrackHeightL` takes
+    /// them. `ts` is the local `to_start` (an angle in turns), `to_start`
+    /// the same in metres along the centre line.
+    fn roughness_in(
+        &self,
+        p: &Piece,
+        zone: Zone,
+        s: usize,
+        ts: f64,
+        to_start: f64,
+        to_right: f64,
+    ) -> f64 {
+        let rough = &self.roughness[s];
+        if rough.is_smooth() {
+            return 0.0;
+        }
+        let side = match zone {
+            Zone::Asphalt => return rough.height(to_right, to_start),
+            Zone::Border(side) | Zone::Side(side) | Zone::Beyond(side) => side,
+        };
+        let g = &p.sides[side as usize];
+        // Which TORCS segment the point is in, by `zone_in`'s rules.
+        let f = (to_start / p.length.max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        let bw = g.border_width;
+        let side_w = g.barrier_offset(f) - bw;
+        let beyond = matches!(zone, Zone::Beyond(_));
+        if beyond && side_w <= 0.0 && bw <= 0.0 {
+            return rough.height(to_right, to_start);
+        }
+        let on_border = matches!(zone, Zone::Border(_)) || (beyond && side_w <= 0.0);
+        if on_border && g.curb {
+            return 0.0;
+        }
+        // Distance from the segment's right edge: the outer edge on the
+        // right-hand side, the asphalt (or border) edge on the left.
+        let tr = match (side, on_border) {
+            (Side::Right, true) => to_right + bw,
+            (Side::Right, false) => to_right + bw + side_w,
+            (Side::Left, true) => to_right - p.width,
+            (Side::Left, false) => to_right - p.width - bw,
+        };
+        let lg = match p.kind {
+            PieceKind::Straight => ts,
+            kind => {
+                // The segment's own centre radius at its start width, as
+                // `AddSides` sets it: outward of the asphalt edge on the
+                // turn's outside, inward on its inside.
+                let outside = (kind == PieceKind::Left) == (side == Side::Right);
+                let (edge, sign) = match side {
+                    Side::Right => (p.radius_right, if outside { 1.0 } else { -1.0 }),
+                    Side::Left => (p.radius_left, if outside { 1.0 } else { -1.0 }),
+                };
+                let offset = if on_border {
+                    bw / 2.0
+                } else {
+                    bw + g.side_start_width / 2.0
+                };
+                ts * (edge + sign * offset)
+            }
+        };
+        rough.height(tr, lg)
     }
 
     /// [`Track::height_at`] from piece, metres from its start and `to_right`.
@@ -382,13 +468,22 @@ impl Track {
         let (piece, ts, to_right) = locate::walk(&self.pieces, hint, x, y);
         let p = &self.pieces[piece];
         let to_start = p.metres(ts);
-        let (_, s) = zone_in(p, to_start, to_right, p.width - to_right);
+        let (zone, s) = zone_in(p, to_start, to_right, p.width - to_right);
         let m = self.materials[s];
+        let height = self.height_in(piece, to_start, to_right);
+        let roughness = self.roughness_in(p, zone, s, ts, to_start, to_right);
         (
             Surface {
                 friction: m.friction,
                 rolling_resistance: m.rolling_resistance,
-                height: self.height_in(piece, to_start, to_right),
+                // `+ 0.0` would turn a −0 height into +0: keep the smooth
+                // surfaces' heights bit for bit.
+                height: if roughness == 0.0 {
+                    height
+                } else {
+                    height + roughness
+                },
+                roughness,
             },
             piece,
         )
@@ -505,7 +600,13 @@ mod tests {
                 assert_eq!(piece, pos.piece);
                 let (_, s) = t.zone_at(&pos);
                 assert_eq!(surface.friction, t.material(s).friction);
-                assert_eq!(surface.height.to_bits(), t.height_at(&pos).to_bits());
+                let rough = t.roughness_at(&pos);
+                assert_eq!(surface.roughness.to_bits(), rough.to_bits());
+                let smooth = surface.height - rough;
+                assert!((smooth - t.height_at(&pos)).abs() < 1e-12);
+                if rough == 0.0 {
+                    assert_eq!(surface.height.to_bits(), t.height_at(&pos).to_bits());
+                }
                 let barrier = t.nearest_barrier_from(hint, x, y);
                 assert_eq!(barrier, t.nearest_barrier(&pos));
                 let dist = t.dist_from_start_from(hint, x, y);

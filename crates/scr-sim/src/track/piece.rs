@@ -53,6 +53,9 @@ pub struct SideGeom {
     pub side_surface: usize,
     /// Whether border and side continue the asphalt banking (`tangent`) or are level.
     pub banked: bool,
+    /// Whether the border has TORCS's `curb` style (a raised strip whose
+    /// height and roughness follow other rules; this model leaves both out).
+    pub curb: bool,
     /// Barrier surface index.
     pub barrier_surface: usize,
     /// Unit normal of the barrier line, pointing into the track (world frame).
