@@ -141,3 +141,57 @@ fn raw_torcs_files_match_the_builtins() {
         assert_eq!(raw.length(), builtin.length());
     }
 }
+
+/// The `tracks` directory of TORCS's data: under `$TORCS_DATA` (the game
+/// data directory, or a `dpkg-deb -x` of Debian's `torcs-data`), the
+/// installed package, or the package extracted into /tmp/torcs-data.
+fn stock_tracks_dir() -> Option<std::path::PathBuf> {
+    let mut roots: Vec<std::path::PathBuf> = Vec::new();
+    if let Some(dir) = std::env::var_os("TORCS_DATA") {
+        let dir = std::path::PathBuf::from(dir);
+        roots.push(dir.join("usr/share/games/torcs"));
+        roots.push(dir);
+    }
+    roots.push("/usr/share/games/torcs".into());
+    roots.push("/tmp/torcs-data/usr/share/games/torcs".into());
+    roots
+        .into_iter()
+        .map(|r| r.join("tracks"))
+        .find(|t| t.is_dir())
+}
+
+#[test]
+fn every_stock_torcs_track_imports() {
+    let Some(tracks) = stock_tracks_dir() else {
+        eprintln!(
+            "skipping: no TORCS tracks found (set TORCS_DATA, or apt-get download torcs-data \
+             and dpkg-deb -x it into /tmp/torcs-data)"
+        );
+        return;
+    };
+    let mut files = Vec::new();
+    for category in std::fs::read_dir(&tracks).unwrap() {
+        let category = category.unwrap().path();
+        let Ok(entries) = std::fs::read_dir(&category) else { continue };
+        for entry in entries {
+            let dir = entry.unwrap().path();
+            let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+            let xml = dir.join(format!("{name}.xml"));
+            if xml.is_file() {
+                files.push(xml);
+            }
+        }
+    }
+    files.sort();
+    let mut failures = Vec::new();
+    for xml in &files {
+        match Track::from_torcs_xml(xml) {
+            Ok(t) => assert!(t.length() > 100.0, "{}: length {}", xml.display(), t.length()),
+            Err(e) => failures.push(format!("{}: {e}", xml.display())),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // TORCS 1.3.7's torcs-data ships 38 tracks (docs/tracks.md).
+    assert!(files.len() >= 38, "only {} tracks under {}", files.len(), tracks.display());
+    eprintln!("{} stock tracks imported from {}", files.len(), tracks.display());
+}

@@ -601,7 +601,8 @@ mod tests {
                 let (_, s) = t.zone_at(&pos);
                 assert_eq!(surface.friction, t.material(s).friction);
                 let rough = t.roughness_at(&pos);
-                assert_eq!(surface.roughness.to_bits(), rough.to_bits());
+                // (to_start in metres back to an angle: the last bit may differ)
+                assert!((surface.roughness - rough).abs() < 1e-12);
                 let smooth = surface.height - rough;
                 assert!((smooth - t.height_at(&pos)).abs() < 1e-12);
                 if rough == 0.0 {

@@ -120,6 +120,23 @@ pub fn parse(xml: &str, file: &str) -> Result<Section, TrackError> {
     Ok(top)
 }
 
+/// A number as TORCS's `GfParmGetNum` reads it with `strtod`: decimal, or a
+/// hexadecimal integer such as the `color="0xA04111"` of some `Objects`
+/// sections (aalborg, alpine-2, g-track-1).
+fn number(raw: &str) -> Option<f64> {
+    if let Ok(v) = raw.parse::<f64>() {
+        return Some(v);
+    }
+    let (sign, digits) = match raw.strip_prefix('-') {
+        Some(rest) => (-1.0, rest),
+        None => (1.0, raw.strip_prefix('+').unwrap_or(raw)),
+    };
+    let hex = digits
+        .strip_prefix("0x")
+        .or_else(|| digits.strip_prefix("0X"))?;
+    u64::from_str_radix(hex, 16).ok().map(|v| sign * v as f64)
+}
+
 fn read_children(
     node: roxmltree::Node<'_, '_>,
     into: &mut Section,
@@ -144,7 +161,7 @@ fn read_children(
             }
             "attnum" => {
                 let raw = child.attribute("val").unwrap_or("").trim();
-                let v: f64 = raw.parse().map_err(|_| TrackError::BadAttribute {
+                let v: f64 = number(raw).ok_or_else(|| TrackError::BadAttribute {
                     file: file.to_string(),
                     section: path.to_string(),
                     attribute: name.clone(),
@@ -189,6 +206,19 @@ mod tests {
         }
         assert_eq!(main.str("surface"), Some("asphalt"));
         assert_eq!(top.get("Surfaces").unwrap().sections[0].name, "a & b");
+    }
+
+    #[test]
+    fn hexadecimal_numbers_read_as_strtod_reads_them() {
+        assert_eq!(number("0xA04111"), Some(10_502_417.0));
+        assert_eq!(number("-0x10"), Some(-16.0));
+        assert_eq!(number("0X00ff10"), Some(65_296.0));
+        assert_eq!(number("2.5"), Some(2.5));
+        assert_eq!(number("0x"), None);
+        assert_eq!(number("0xZZ"), None);
+        let doc = r#"<params><section name="Objects"><section name="tree"><attnum name="color" val="0xA04111"/></section></section></params>"#;
+        let top = parse(doc, "t.xml").unwrap();
+        assert!(top.get("Objects/tree").is_some());
     }
 
     #[test]

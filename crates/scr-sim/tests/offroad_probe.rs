@@ -1,0 +1,132 @@
+//! The off-road probe of `torcs-reference/offroad-grass-e-track-2.csv`,
+//! driven here with its exact control law on e-track-2, against TORCS's
+//! recording (when `../shared/torcs-reference` is present): the mean
+//! acceleration on the grass within 3 %, the rear wheels' tick-to-tick spin
+//! change and the spread of `z` within 25 %. The same figures come out of
+//! `cargo run -p scr-sim --release --example offroad_probe`.
+
+use std::path::PathBuf;
+
+use scr_proto::SensorFrame;
+use scr_sim::bot::offroad_probe::{self, PhaseFigures, ProbePhase, ProbeTick};
+use scr_sim::track::Track;
+use scr_sim::world::{SimConfig, Simulation};
+
+fn recording() -> Option<Vec<ProbeTick>> {
+    let path = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/torcs-reference/offroad-grass-e-track-2.csv"
+    ));
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("skipping: {} not found", path.display());
+        return None;
+    };
+    Some(offroad_probe::read_recording(&text, &path.display().to_string()).unwrap())
+}
+
+fn run(track: Track) -> Vec<ProbeTick> {
+    let mut sim = Simulation::new(track, SimConfig::default());
+    let mut frame = SensorFrame::default();
+    let mut ticks = Vec::new();
+    for _ in 0..5000 {
+        sim.sensors_into(&mut frame);
+        let Some(action) = offroad_probe::drive(&frame) else {
+            return ticks;
+        };
+        ticks.extend(ProbeTick::of(&frame));
+        sim.step(&action);
+    }
+    panic!("the probe never reached distRaced 580 m");
+}
+
+fn figures(ticks: &[ProbeTick], phase: ProbePhase) -> PhaseFigures {
+    offroad_probe::phase_figures(ticks, phase).expect("the phase has ticks")
+}
+
+fn e_track_2() -> Track {
+    Track::builtin("e-track-2").unwrap()
+}
+
+#[test]
+fn the_grass_probe_matches_torcs() {
+    let Some(torcs) = recording() else { return };
+    let ours = run(e_track_2());
+    for phase in [ProbePhase::Coast, ProbePhase::Throttle] {
+        let (o, t) = (figures(&ours, phase), figures(&torcs, phase));
+        let ratio = o.mean_accel / t.mean_accel;
+        assert!((ratio - 1.0).abs() < 0.03, "{phase:?} mean accel {o:?} vs {t:?}");
+        let ratio = o.z_spread / t.z_spread;
+        assert!((ratio - 1.0).abs() < 0.25, "{phase:?} z spread {o:?} vs {t:?}");
+    }
+    // Under drive the load noise shows in the rear wheels' spin.
+    let (o, t) = (
+        figures(&ours, ProbePhase::Throttle),
+        figures(&torcs, ProbePhase::Throttle),
+    );
+    let ratio = o.rear_spin_step / t.rear_spin_step;
+    assert!((ratio - 1.0).abs() < 0.25, "rear spin change {o:?} vs {t:?}");
+    let ratio = o.spin_difference_spread / t.spin_difference_spread;
+    assert!((ratio - 1.0).abs() < 0.25, "spin difference spread {o:?} vs {t:?}");
+}
+
+#[test]
+fn the_control_law_is_the_recorded_one() {
+    // TORCS's actions answer its own sensors: the law must give them back.
+    let path = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/torcs-reference/offroad-grass-e-track-2.csv"
+    ));
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("skipping: {} not found", path.display());
+        return;
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (d, v, tp, a, acc, gear, steer) = (
+        col("distRaced"),
+        col("speedX"),
+        col("trackPos"),
+        col("angle"),
+        col("accel"),
+        col("gearcmd"),
+        col("steer"),
+    );
+    let mut checked = 0;
+    for line in lines {
+        let f: Vec<f64> = line.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+        let get = |c: usize| f[c - 1];
+        let frame = SensorFrame {
+            dist_raced: get(d),
+            speed_x: get(v),
+            track_pos: get(tp),
+            angle: get(a),
+            ..SensorFrame::default()
+        };
+        let Some(action) = offroad_probe::drive(&frame) else { continue };
+        assert_eq!(action.accel, get(acc), "{line}");
+        assert_eq!(action.gear, get(gear) as i32, "{line}");
+        assert!((action.steer - get(steer)).abs() < 2e-3, "{line}");
+        checked += 1;
+    }
+    assert!(checked > 1000);
+}
+
+#[test]
+fn roughness_shakes_the_rear_wheels_and_the_ride_height_deterministically() {
+    let mut smooth = e_track_2().data().clone();
+    for m in smooth.surfaces.values_mut() {
+        m.roughness = 0.0;
+    }
+    let rough = run(e_track_2());
+    let flat = run(Track::from_data(smooth).unwrap());
+    let (r, f) = (
+        figures(&rough, ProbePhase::Throttle),
+        figures(&flat, ProbePhase::Throttle),
+    );
+    assert!(r.rear_spin_step > 4.0 * f.rear_spin_step, "{r:?} vs {f:?}");
+    assert!(r.z_spread > 2.0 * f.z_spread, "{r:?} vs {f:?}");
+    // The mean forces stay what they were.
+    assert!((r.mean_accel / f.mean_accel - 1.0).abs() < 0.03, "{r:?} vs {f:?}");
+    assert_eq!(run(e_track_2()), rough, "the same run twice");
+}
