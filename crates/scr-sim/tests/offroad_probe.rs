@@ -8,7 +8,10 @@
 use std::path::PathBuf;
 
 use scr_proto::SensorFrame;
-use scr_sim::bot::offroad_probe::{self, PhaseFigures, ProbePhase, ProbeTick};
+use scr_sim::bot::offroad_probe::{self, PhaseFigures, ProbePhase, ProbeTick, SpinWatchingThrottle};
+use scr_sim::car::fidelity::E_TRACK_2_ASPHALT;
+use scr_sim::car::{Car, CarParams, Controls};
+use scr_sim::surface::{Ground, RoughGround, Roughness, Surface};
 use scr_sim::track::Track;
 use scr_sim::world::{SimConfig, Simulation};
 
@@ -129,4 +132,67 @@ fn roughness_shakes_the_rear_wheels_and_the_ride_height_deterministically() {
     // The mean forces stay what they were.
     assert!((r.mean_accel / f.mean_accel - 1.0).abs() < 0.03, "{r:?} vs {f:?}");
     assert_eq!(run(e_track_2()), rough, "the same run twice");
+}
+
+/// e-track-2's gravel after 12 m of its asphalt, for the gravel test.
+struct GravelStrip(RoughGround);
+
+impl Ground for GravelStrip {
+    fn surface_at(&self, x: f64, y: f64) -> Surface {
+        if x < 12.0 {
+            E_TRACK_2_ASPHALT
+        } else {
+            self.0.surface_at(x - 12.0, y)
+        }
+    }
+}
+
+/// Mean speedX over the last 10 of 30 s with the spin-watching client.
+fn gravel_speed(roughness: f64) -> f64 {
+    let ground = GravelStrip(RoughGround {
+        surface: Surface {
+            friction: 0.6,
+            rolling_resistance: 0.3,
+            height: 0.0,
+            roughness: 0.0,
+        },
+        roughness: Roughness::from_file(roughness, 4.0),
+    });
+    let mut car = Car::new(CarParams::trb1(), 0.0, 2.3, 0.0);
+    let mut client = SpinWatchingThrottle {
+        target: 100.0,
+        accel: 0.0,
+    };
+    let mut sum = 0.0;
+    for k in 0..1500 {
+        let s = *car.state();
+        let frame = SensorFrame {
+            speed_x: car.speed_x_kmh(),
+            wheel_spin_vel: car.wheel_spin_vel(),
+            ..SensorFrame::default()
+        };
+        let (accel, gear) = client.update(&frame);
+        let steer = -10.0 * s.yaw / std::f64::consts::PI - 0.05 * (s.y - 2.3);
+        let c = Controls {
+            accel,
+            gear,
+            steer,
+            ..Controls::default()
+        };
+        car.step_control(&c, &ground, 0.020);
+        if k >= 1000 {
+            sum += frame.speed_x;
+        }
+    }
+    sum / 500.0
+}
+
+#[test]
+fn gravel_roughness_bogs_a_spin_watching_client_down() {
+    // The 4 m waves of e-track-2's gravel shake the rear wheels' spin; a
+    // client that cuts the throttle on rear spin settles far slower than on
+    // smooth gravel of the same friction and rolling resistance.
+    let (smooth, rough) = (gravel_speed(0.0), gravel_speed(0.03));
+    assert!(smooth > 35.0, "smooth gravel {smooth:.1} km/h");
+    assert!(rough < 0.85 * smooth, "rough {rough:.1} vs smooth {smooth:.1} km/h");
 }

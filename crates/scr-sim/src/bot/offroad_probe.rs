@@ -220,3 +220,42 @@ fn spread(x: &[f64]) -> f64 {
     let m = mean(x);
     (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len().max(1) as f64).sqrt()
 }
+
+/// The throttle and gear law of the public SCR example client (snakeoil's
+/// `drive_example`) whose laps of e-track-2 showed the off-road gap: the
+/// throttle creeps up by 0.01 per tick below the target speed, jumps by
+/// `1/(v + 0.1)` below 10 km/h, and drops by 0.2 whenever the rear wheels
+/// spin more than 5 rad/s faster than the front ones (summed) — a client
+/// that reads wheel spin, so it feels roughness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpinWatchingThrottle {
+    /// Target `speedX`, km/h.
+    pub target: f64,
+    /// The throttle carried from tick to tick.
+    pub accel: f64,
+}
+
+impl SpinWatchingThrottle {
+    /// Throttle and gear for this tick.
+    pub fn update(&mut self, frame: &SensorFrame) -> (f64, i32) {
+        let v = frame.speed_x;
+        let w = frame.wheel_spin_vel;
+        self.accel += if v < self.target { 0.01 } else { -0.01 };
+        if v < 10.0 {
+            self.accel += 1.0 / (v + 0.1);
+        }
+        if (w[2] + w[3]) - (w[0] + w[1]) > 5.0 {
+            self.accel -= 0.2;
+        }
+        self.accel = self.accel.clamp(0.0, 1.0);
+        let gear = match v {
+            v if v > 170.0 => 6,
+            v if v > 140.0 => 5,
+            v if v > 110.0 => 4,
+            v if v > 80.0 => 3,
+            v if v > 50.0 => 2,
+            _ => 1,
+        };
+        (self.accel, gear)
+    }
+}

@@ -175,33 +175,58 @@ impl Car {
         self.state.gear = self.gearbox.gear;
     }
 
+    /// One 2 ms step in simuv2's order: each block below is one stage of
+    /// `SimUpdate` (torcs-semantics §3.1).
     fn physics_step(&mut self, c: &Controls, ground: &impl Ground) {
+        let [fr_sc, fl_sc] = self.steer_and_engine(c);
+        let (sin_yaw, cos_yaw) = self.state.yaw.sin_cos();
+        let surface = self.surfaces_under_wheels(ground, sin_yaw, cos_yaw);
+        let loads = self.wheel_loads(&surface);
+        let wheel_angle = [fr_sc, fl_sc, (0.0, 1.0), (0.0, 1.0)];
+        let tyres = self.tyre_forces(&loads.fz, &wheel_angle, &surface);
+        self.spin_wheels(c, &tyres.road_torque);
+        self.move_body(&loads, &tyres, &surface, (sin_yaw, cos_yaw));
+    }
+
+    /// Steering, gearbox and engine torque (run even when the car is still);
+    /// returns the (sin, cos) of the FR and FL wheel angles.
+    fn steer_and_engine(&mut self, c: &Controls) -> [(f64, f64); 2] {
         let dt = PHYSICS_DT;
         let p = &self.params;
         let s = &mut self.state;
-
-        // Steering, gearbox and engine torque (run even when the car is still).
         s.steer_angle = rate_limited(p, s.steer_angle, c.steer, dt);
         if s.steer_angle != self.wheel_angles.0 {
             let [fr, fl] = ackermann(p, s.steer_angle);
             self.wheel_angles = (s.steer_angle, [fr.sin_cos(), fl.sin_cos()]);
         }
-        let [fr_sc, fl_sc] = self.wheel_angles.1;
         let accel = self.gearbox.update(p, c.gear, c.clutch, c.accel, dt);
         self.engine.update_torque(p, accel, &mut s.fuel, dt);
+        self.wheel_angles.1
+    }
 
-        // Wheel world positions and the surfaces under them.
-        let (sin_yaw, cos_yaw) = s.yaw.sin_cos();
-        let surface: [Surface; 4] = std::array::from_fn(|i| {
+    /// Wheel world positions and the surfaces under them.
+    fn surfaces_under_wheels(
+        &self,
+        ground: &impl Ground,
+        sin_yaw: f64,
+        cos_yaw: f64,
+    ) -> [Surface; 4] {
+        let (p, s) = (&self.params, &self.state);
+        std::array::from_fn(|i| {
             let (wx, wy) = (p.wheel_x[i], p.wheel_y[i]);
             ground.surface_at(
                 s.x + wx * cos_yaw - wy * sin_yaw,
                 s.y + wx * sin_yaw + wy * cos_yaw,
             )
-        });
+        })
+    }
 
-        // Aero, then quasi-static wheel loads: weight, downforce, and the
-        // pitch and roll moments of last step's tyre forces.
+    /// Aero, then quasi-static wheel loads: weight, downforce, and the
+    /// pitch and roll moments of last step's tyre forces; then the
+    /// suspension's answer to the roughness under the wheels.
+    fn wheel_loads(&mut self, surface: &[Surface; 4]) -> Loads {
+        let p = &self.params;
+        let s = &self.state;
         let mass = p.mass + s.fuel;
         let speed = (s.vx * s.vx + s.vy * s.vy).sqrt();
         let rh_sum: f64 = self.ride_height.iter().sum();
@@ -241,18 +266,27 @@ impl Car {
         let fz = self
             .ride
             .step(p, mass, &fz, &mut self.ride_height, &roughness);
-        let s = &mut self.state;
-        s.wheel_load = fz;
+        self.state.wheel_load = fz;
+        Loads {
+            fz,
+            aero_fx: aero.fx,
+            mass,
+            weight,
+            roughness,
+        }
+    }
 
-        // Tyres.
+    /// The four tyres: slips, the magic formula, smoothing, body frame.
+    fn tyre_forces(
+        &mut self,
+        fz: &[f64; 4],
+        wheel_angle: &[(f64, f64); 4],
+        surface: &[Surface; 4],
+    ) -> TyreSums {
+        let p = &self.params;
+        let s = &self.state;
         let (vx, vy, r) = (s.vx, s.vy, s.yaw_rate);
-        let wheel_angle = [fr_sc, fl_sc, (0.0, 1.0), (0.0, 1.0)];
-        let mut fx_sum = 0.0;
-        let mut fy_sum = 0.0;
-        let mut mz = 0.0;
-        let mut roll_moment = 0.0;
-        let mut rolling = 0.0;
-        let mut road_torque = [0.0; 4];
+        let mut sums = TyreSums::default();
         for i in 0..4 {
             let (wx, wy) = (p.wheel_x[i], p.wheel_y[i]);
             let (ux, uy) = (vx - r * wy, vy + r * wx);
@@ -288,15 +322,21 @@ impl Car {
             let (f_long, f_lat) = (0.5 * (f_long + prev_long), 0.5 * (f_lat + prev_lat));
             let fx = f_long * cos_phi - f_lat * sin_phi;
             let fy = f_long * sin_phi + f_lat * cos_phi;
-            fx_sum += fx;
-            fy_sum += fy;
-            mz += -fx * wy + fy * wx;
-            roll_moment += fy * p.roll_centre[i / 2];
-            rolling += fz[i] * surface[i].rolling_resistance;
-            road_torque[i] = f_long * radius;
+            sums.fx += fx;
+            sums.fy += fy;
+            sums.mz += -fx * wy + fy * wx;
+            sums.roll_moment += fy * p.roll_centre[i / 2];
+            sums.rolling += fz[i] * surface[i].rolling_resistance;
+            sums.road_torque[i] = f_long * radius;
         }
+        sums
+    }
 
-        // Brakes, differential, wheel spin and engine speed.
+    /// Brakes, differential, wheel spin and engine speed.
+    fn spin_wheels(&mut self, c: &Controls, road_torque: &[f64; 4]) {
+        let dt = PHYSICS_DT;
+        let p = &self.params;
+        let s = &mut self.state;
         let brake = p.brake_torque.map(|t| t * c.brake);
         let ratio = p.ratio(self.gearbox.gear);
         let drive = self.engine.torque * ratio * (3.0 * self.gearbox.transfer).min(1.0);
@@ -338,17 +378,32 @@ impl Car {
         self.spin_raw_prev = raw;
         s.engine_omega = self.engine.omega;
         s.gear = self.gearbox.gear;
+    }
 
-        // Body: forces, rolling resistance, semi-implicit Euler.
+    /// Body: forces, rolling resistance, semi-implicit Euler; then the ride
+    /// height and vertical speed the sensors read.
+    fn move_body(
+        &mut self,
+        loads: &Loads,
+        tyres: &TyreSums,
+        surface: &[Surface; 4],
+        (sin_yaw, cos_yaw): (f64, f64),
+    ) {
+        let dt = PHYSICS_DT;
+        let p = &self.params;
+        let s = &mut self.state;
+        let (mass, weight, wb) = (loads.mass, loads.weight, p.wheelbase);
+        let r = s.yaw_rate;
         let z_front = 0.5 * (surface[0].height + surface[1].height);
         let z_rear = 0.5 * (surface[2].height + surface[3].height);
         let z_right = 0.5 * (surface[0].height + surface[2].height);
         let z_left = 0.5 * (surface[1].height + surface[3].height);
-        let fx_body = fx_sum + aero.fx + weight * (z_rear - z_front) / wb;
-        let fy_body = fy_sum + weight * (z_right - z_left) / p.mean_track;
+        let fx_body = tyres.fx + loads.aero_fx + weight * (z_rear - z_front) / wb;
+        let fy_body = tyres.fy + weight * (z_right - z_left) / p.mean_track;
 
         let (gvx, gvy) = self.vel_world;
         let gspeed = (gvx * gvx + gvy * gvy).sqrt();
+        let rolling = tyres.rolling;
         let rv = if gspeed > 1e-5 {
             (rolling / gspeed).min(mass / dt)
         } else {
@@ -363,7 +418,7 @@ impl Car {
         let ay = (fx_body * sin_yaw + fy_body * cos_yaw - rv * gvy) / mass;
         let (gvx, gvy) = (gvx + ax * dt, gvy + ay * dt);
         self.vel_world = (gvx, gvy);
-        s.yaw_rate = (r + (mz - yaw_damping) / p.izz * dt).clamp(-MAX_YAW_RATE, MAX_YAW_RATE);
+        s.yaw_rate = (r + (tyres.mz - yaw_damping) / p.izz * dt).clamp(-MAX_YAW_RATE, MAX_YAW_RATE);
         s.x += gvx * dt;
         s.y += gvy * dt;
         s.yaw = wrap_pi(s.yaw + s.yaw_rate * dt);
@@ -371,11 +426,12 @@ impl Car {
         s.vx = gvx * cos_yaw + gvy * sin_yaw;
         s.vy = -gvx * sin_yaw + gvy * cos_yaw;
 
-        self.tyre_fx_sum = fx_sum;
-        self.roll_moment = roll_moment;
+        self.tyre_fx_sum = tyres.fx;
+        self.roll_moment = tyres.roll_moment;
         // The body rides on the smooth road; the roughness under the wheels
         // moves it only through the suspension (its heave).
-        let smooth: [f64; 4] = std::array::from_fn(|i| surface[i].height - surface[i].roughness);
+        let roughness = &loads.roughness;
+        let smooth: [f64; 4] = std::array::from_fn(|i| surface[i].height - roughness[i]);
         let road = 0.5 * (0.5 * (smooth[0] + smooth[1]) + 0.5 * (smooth[2] + smooth[3]));
         let above_smooth = |i: usize| self.ride_height[i] + roughness[i];
         s.z = p.cg_height + (0..4).map(above_smooth).sum::<f64>() / 4.0;
@@ -461,6 +517,37 @@ impl Car {
     pub(super) fn body_mut(&mut self) -> (&CarParams, &mut CarState, &mut (f64, f64)) {
         (&self.params, &mut self.state, &mut self.vel_world)
     }
+}
+
+/// What the load stage hands on to the tyres and the body.
+struct Loads {
+    /// Tyre loads, N.
+    fz: [f64; 4],
+    /// Aero force along the body x axis, N.
+    aero_fx: f64,
+    /// Mass with fuel, kg.
+    mass: f64,
+    /// Its weight, N.
+    weight: f64,
+    /// Roughness under each wheel, m.
+    roughness: [f64; 4],
+}
+
+/// The four tyres' forces summed for the body and their torques on the wheels.
+#[derive(Default)]
+struct TyreSums {
+    /// Σ Fx (body frame), N.
+    fx: f64,
+    /// Σ Fy (body frame), N.
+    fy: f64,
+    /// Yaw moment, N·m.
+    mz: f64,
+    /// Roll moment of the side forces about the roll centres, N·m.
+    roll_moment: f64,
+    /// Σ Fz·rolling resistance, N.
+    rolling: f64,
+    /// Reaction torque of the road on each wheel, N·m.
+    road_torque: [f64; 4],
 }
 
 /// Wraps an angle to (−π, π].
