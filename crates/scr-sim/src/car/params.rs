@@ -7,7 +7,6 @@
 //! gravity: x forward, y left. Per-wheel arrays use TORCS order
 //! 0 = front-right, 1 = front-left, 2 = rear-right, 3 = rear-left.
 
-use super::ride::{DamperRate, Suspension};
 use super::tyre::TyreLaw;
 
 /// Standard gravity, `G` in `tgf.h`.
@@ -32,6 +31,48 @@ pub struct TorquePoint {
     pub omega: f64,
     /// Full-load torque at that speed, N·m.
     pub torque: f64,
+}
+
+/// One damper direction (bump or rebound): TORCS's two-slope law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DamperRate {
+    /// Slow rate below the threshold, N·s/m (`slow bump` / `slow rebound`).
+    pub slow: f64,
+    /// Fast rate above it, N·s/m (`fast bump` / `fast rebound`).
+    pub fast: f64,
+    /// Threshold speed, m/s (`bump theshold` / `rebound theshold`, 0.5).
+    pub threshold: f64,
+}
+
+impl DamperRate {
+    /// Force magnitude at damper speed `v ≥ 0` (`susp.cpp` : damperForce).
+    #[inline]
+    pub(crate) fn force(&self, v: f64) -> f64 {
+        if v < self.threshold {
+            self.slow * v
+        } else {
+            self.fast * v + (self.slow - self.fast) * self.threshold
+        }
+    }
+}
+
+/// The suspension of one axle and the body inertias the vertical motion needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Suspension {
+    /// Bellcrank (motion ratio) `b`: the damper moves `b` times the wheel.
+    pub bellcrank: f64,
+    /// Damper in bump (compression), front and rear axle.
+    pub bump: [DamperRate; 2],
+    /// Damper in rebound (extension), front and rear axle.
+    pub rebound: [DamperRate; 2],
+    /// Suspension course, m, in damper units (`suspension course`).
+    pub course: f64,
+    /// Unsprung mass of one wheel, kg (`mass`, default 20).
+    pub wheel_mass: f64,
+    /// Roll inertia, kg·m²: `m_dry·(W² + H²)/12` (simuv2 `Iinv.x`).
+    pub roll_inertia: f64,
+    /// Pitch inertia, kg·m²: `m_dry·(L² + H²)/12` (simuv2 `Iinv.y`).
+    pub pitch_inertia: f64,
 }
 
 /// A wing: simuv2 `Front Wing` / `Rear Wing` sections.

@@ -16,49 +16,6 @@
 //! and the loads are the quasi-static ones, bit for bit.
 
 use super::params::CarParams;
-use super::vehicle::PHYSICS_DT;
-
-/// One damper direction (bump or rebound): TORCS's two-slope law.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DamperRate {
-    /// Slow rate below the threshold, N·s/m (`slow bump` / `slow rebound`).
-    pub slow: f64,
-    /// Fast rate above it, N·s/m (`fast bump` / `fast rebound`).
-    pub fast: f64,
-    /// Threshold speed, m/s (`bump theshold` / `rebound theshold`, 0.5).
-    pub threshold: f64,
-}
-
-impl DamperRate {
-    /// Force magnitude at damper speed `v ≥ 0` (`susp.cpp` : damperForce).
-    #[inline]
-    fn force(&self, v: f64) -> f64 {
-        if v < self.threshold {
-            self.slow * v
-        } else {
-            self.fast * v + (self.slow - self.fast) * self.threshold
-        }
-    }
-}
-
-/// The suspension of one axle and the body inertias the vertical motion needs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Suspension {
-    /// Bellcrank (motion ratio) `b`: the damper moves `b` times the wheel.
-    pub bellcrank: f64,
-    /// Damper in bump (compression), front and rear axle.
-    pub bump: [DamperRate; 2],
-    /// Damper in rebound (extension), front and rear axle.
-    pub rebound: [DamperRate; 2],
-    /// Suspension course, m, in damper units (`suspension course`).
-    pub course: f64,
-    /// Unsprung mass of one wheel, kg (`mass`, default 20).
-    pub wheel_mass: f64,
-    /// Roll inertia, kg·m²: `m_dry·(W² + H²)/12` (simuv2 `Iinv.x`).
-    pub roll_inertia: f64,
-    /// Pitch inertia, kg·m²: `m_dry·(L² + H²)/12` (simuv2 `Iinv.y`).
-    pub pitch_inertia: f64,
-}
 
 /// Largest damper speed TORCS uses, m/s (`SUSP_DAMPER_MAX_VELOCITY`).
 const MAX_DAMPER_SPEED: f64 = 10.0;
@@ -96,7 +53,8 @@ impl Ride {
 
     /// One 2 ms step. `quasi_static` are the wheel loads and `ride_height`
     /// the ride heights of the quasi-static model, `roughness` the height
-    /// of the roughness under each wheel, `mass` the car's mass with fuel.
+    /// of the roughness under each wheel, `mass` the car's mass with fuel,
+    /// `dt` the physics step.
     /// Returns the tyre loads, and updates `ride_height` to the distance
     /// from each wheel's attachment to the road (what the ground effect
     /// reads). On a smooth road at rest both come back unchanged.
@@ -107,12 +65,12 @@ impl Ride {
         quasi_static: &[f64; 4],
         ride_height: &mut [f64; 4],
         roughness: &[f64; 4],
+        dt: f64,
     ) -> [f64; 4] {
         if roughness.iter().all(|&r| r == 0.0) && self.at_rest() {
             return *quasi_static;
         }
         let s = &p.suspension;
-        let dt = PHYSICS_DT;
         let b = s.bellcrank;
         let (sin_pitch, sin_roll) = (self.pitch.0.sin(), self.roll.0.sin());
         let mut fz = [0.0; 4];

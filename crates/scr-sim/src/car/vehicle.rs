@@ -265,7 +265,7 @@ impl Car {
         let roughness = surface.map(|g| g.roughness);
         let fz = self
             .ride
-            .step(p, mass, &fz, &mut self.ride_height, &roughness);
+            .step(p, mass, &fz, &mut self.ride_height, &roughness, PHYSICS_DT);
         self.state.wheel_load = fz;
         Loads {
             fz,

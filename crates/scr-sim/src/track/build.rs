@@ -12,7 +12,7 @@
 
 use std::collections::HashMap;
 
-use super::data::{Material, SegmentKind, SideData, TrackData};
+use super::data::{Material, SegmentData, SegmentKind, SideData, TrackData};
 use super::error::TrackError;
 use super::piece::{LapZone, Piece, PieceKind, Side, SideGeom};
 
@@ -134,6 +134,73 @@ fn spline(p0: f64, p1: f64, t0: f64, t1: f64, t: f64) -> f64 {
         + (t3 - t2) * t1
 }
 
+/// The surfaces the pieces use, in order of first use.
+struct SurfaceTable<'a> {
+    data: &'a TrackData,
+    names: Vec<String>,
+    materials: Vec<Material>,
+    index: HashMap<String, usize>,
+}
+
+impl SurfaceTable<'_> {
+    /// The index of surface `name`, adding it on first use.
+    fn id(&mut self, name: &str) -> Result<usize, TrackError> {
+        if let Some(&i) = self.index.get(name) {
+            return Ok(i);
+        }
+        let m = self
+            .data
+            .surfaces
+            .get(name)
+            .ok_or_else(|| TrackError::UnknownSurface {
+                track: self.data.name.clone(),
+                surface: name.to_string(),
+            })?;
+        self.names.push(name.to_string());
+        self.materials.push(*m);
+        self.index.insert(name.to_string(), self.materials.len() - 1);
+        Ok(self.materials.len() - 1)
+    }
+}
+
+/// A segment's shape: kind, nominal length, start and end radius, arc.
+struct Shape {
+    kind: PieceKind,
+    length: f64,
+    radius: f64,
+    radius_end: f64,
+    arc: f64,
+}
+
+/// Elevation carried from segment to segment: end heights, end tangents
+/// and the sticky grade.
+#[derive(Default)]
+struct Elevation {
+    zel: f64,
+    zer: f64,
+    etgtl: f64,
+    etgtr: f64,
+    grade: Option<f64>,
+}
+
+/// One segment's profile: its piece count and its edges' Hermite ends.
+struct Profile {
+    steps: usize,
+    /// Start heights left and right.
+    zs: [f64; 2],
+    /// End heights left and right.
+    ze: [f64; 2],
+    /// Hermite tangents (start, end) of the left and the right edge.
+    tangents: [(f64, f64); 2],
+}
+
+/// The running corners and heading where the next piece starts.
+struct Pen {
+    right: [f64; 2],
+    left: [f64; 2],
+    heading: f64,
+}
+
 /// Build the pieces of a track.
 pub fn build(data: &TrackData) -> Result<Built, TrackError> {
     if data.segments.is_empty() {
@@ -148,39 +215,24 @@ pub fn build(data: &TrackData) -> Result<Built, TrackError> {
             message: format!("width must be positive, found {w}"),
         });
     }
-    let wi2 = w / 2.0;
     let global_step = data.main.profil_steps_length.unwrap_or(0.0);
-
-    let mut surface_names: Vec<String> = Vec::new();
-    let mut materials: Vec<Material> = Vec::new();
-    let mut index: HashMap<String, usize> = HashMap::new();
-    let mut surface_id = |name: &str| -> Result<usize, TrackError> {
-        if let Some(&i) = index.get(name) {
-            return Ok(i);
-        }
-        let m = data
-            .surfaces
-            .get(name)
-            .ok_or_else(|| TrackError::UnknownSurface {
-                track: data.name.clone(),
-                surface: name.to_string(),
-            })?;
-        surface_names.push(name.to_string());
-        materials.push(*m);
-        index.insert(name.to_string(), materials.len() - 1);
-        Ok(materials.len() - 1)
+    let mut surfaces = SurfaceTable {
+        data,
+        names: Vec::new(),
+        materials: Vec::new(),
+        index: HashMap::new(),
     };
-
     let mut sides = [
         SideState::initial(&data.main.right, version),
         SideState::initial(&data.main.left, version),
     ];
     let mut material = data.main.surface.clone();
-    let (mut xr, mut yr, mut xl, mut yl) = (0.0f64, 0.0f64, 0.0f64, w);
-    let mut alf = 0.0f64;
-    let (mut zel, mut zer) = (0.0f64, 0.0f64);
-    let (mut etgtl, mut etgtr) = (0.0f64, 0.0f64);
-    let mut grade: Option<f64> = None;
+    let mut pen = Pen {
+        right: [0.0, 0.0],
+        left: [0.0, w],
+        heading: 0.0,
+    };
+    let mut elevation = Elevation::default();
     let mut total = 0.0f64;
     let mut pieces: Vec<Piece> = Vec::new();
 
@@ -190,137 +242,26 @@ pub fn build(data: &TrackData) -> Result<Built, TrackError> {
             segment: seg.name.clone(),
             message,
         };
-        let mut zsl = zel;
-        let mut zsr = zer;
         if let Some(s) = &seg.surface {
             material = s.clone();
         }
-        let surface = surface_id(&material)?;
-
-        let (kind, length, mut radius, radius_end, arc) = match seg.kind {
-            SegmentKind::Str => {
-                let lg = seg.lg.unwrap_or(0.0);
-                (PieceKind::Straight, lg, 0.0, 0.0, 0.0)
-            }
-            SegmentKind::Lft | SegmentKind::Rgt => {
-                let r = seg.radius.unwrap_or(0.0);
-                let re = seg.end_radius.unwrap_or(r);
-                let arc = seg.arc_deg.unwrap_or(0.0).to_radians();
-                if !positive(r) || !positive(re) {
-                    return Err(bad(format!(
-                        "turn radius must be positive (radius {r}, end radius {re})"
-                    )));
-                }
-                if !positive(arc) {
-                    return Err(bad(format!("turn arc must be positive, found {arc} rad")));
-                }
-                let k = if seg.kind == SegmentKind::Lft {
-                    PieceKind::Left
-                } else {
-                    PieceKind::Right
-                };
-                (k, (r + re) / 2.0 * arc, r, re, arc)
-            }
-        };
-        if !length.is_finite() || length <= 0.0 {
-            return Err(bad(format!("length must be positive, found {length}")));
-        }
-
-        // Elevation and banking of the segment ends.
-        zsl = seg.z_start_left.unwrap_or(zsl);
-        zsr = seg.z_start_right.unwrap_or(zsr);
-        zel = seg.z_end_left.unwrap_or(zel);
-        zer = seg.z_end_right.unwrap_or(zer);
-        grade = seg.grade.or(grade);
-        let zs = match seg.z_start {
-            Some(z) => {
-                zsl = z;
-                zsr = z;
-                z
-            }
-            None => (zsl + zsr) / 2.0,
-        };
-        let ze = if let Some(z) = seg.z_end {
-            zel = z;
-            zer = z;
-            z
-        } else if let Some(g) = grade {
-            zs + length * g
-        } else {
-            (zel + zer) / 2.0
-        };
-        let bank_s = seg
-            .banking_start_deg
-            .map_or((zsl - zsr).atan2(w), f64::to_radians);
-        let bank_e = seg
-            .banking_end_deg
-            .map_or((zel - zer).atan2(w), f64::to_radians);
-        zsl = zs + bank_s.tan() * wi2;
-        zsr = zs - bank_s.tan() * wi2;
-        zel = ze + bank_e.tan() * wi2;
-        zer = ze - bank_e.tan() * wi2;
-
-        // Profile: number of pieces and end tangents.
-        let mut stgtl = etgtl;
-        let mut stgtr = etgtr;
-        let steps: usize;
-        if seg.profil.as_deref().unwrap_or("spline") == "spline" {
-            let mut n = seg.profil_steps.unwrap_or(1.0) as i64;
-            if n == 1 {
-                let step = seg.profil_steps_length.unwrap_or(global_step);
-                n = if step > 0.0 {
-                    (length / step) as i64 + 1
-                } else {
-                    1
-                };
-            }
-            steps = n.clamp(1, 100_000) as usize;
-            stgtl = seg.profil_start_tangent_left.unwrap_or(stgtl);
-            etgtl = seg.profil_end_tangent_left.unwrap_or(etgtl);
-            stgtr = seg.profil_start_tangent_right.unwrap_or(stgtr);
-            etgtr = seg.profil_end_tangent_right.unwrap_or(etgtr);
-            if let Some(t) = seg.profil_start_tangent {
-                stgtl = t;
-                stgtr = t;
-            }
-            if let Some(t) = seg.profil_end_tangent {
-                etgtl = t;
-                etgtr = t;
-            }
-        } else {
-            steps = 1;
-            stgtl = (zel - zsl) / length;
-            etgtl = stgtl;
-            stgtr = (zer - zsr) / length;
-            etgtr = stgtr;
-        }
-        let (t1l, t2l) = (stgtl * length, etgtl * length);
-        let (t1r, t2r) = (stgtr * length, etgtr * length);
-
-        // Piece length and radius step (harmonic-mean rule for spirals).
-        let n = steps as f64;
-        let mut cur_arc = arc / n;
-        let mut cur_length = length / n;
-        let mut dradius = (radius_end - radius) / n;
-        if radius_end != radius && steps != 1 {
-            dradius = (radius_end - radius) / (n - 1.0);
-            let mut turned = 0.0;
-            let mut r = radius;
-            for _ in 0..steps {
-                turned += cur_length / r;
-                r += dradius;
-            }
-            cur_length *= arc / turned;
-        }
-
+        let surface = surfaces.id(&material)?;
+        let shape = shape(seg).map_err(bad)?;
+        let profile = profile(seg, &shape, w, global_step, &mut elevation);
+        let (cur_length, cur_arc, dradius) = piece_steps(&shape, profile.steps);
         for (side, state) in sides.iter_mut().enumerate() {
             let d = if side == 0 { &seg.right } else { &seg.left };
             state.update(d, version);
         }
-
+        let mut radius = shape.radius;
+        let mut cur_arc = cur_arc;
+        let n = profile.steps as f64;
+        let [zsl, zsr] = profile.zs;
+        let [zel, zer] = profile.ze;
+        let [(t1l, t2l), (t1r, t2r)] = profile.tangents;
         let mut cur_zel = zsl;
         let mut cur_zer = zsr;
-        for step in 0..steps {
+        for step in 0..profile.steps {
             let t = (step + 1) as f64 / n;
             let cur_zsl = cur_zel;
             let cur_zsr = cur_zer;
@@ -331,7 +272,7 @@ pub fn build(data: &TrackData) -> Result<Built, TrackError> {
             }
             let mut piece = Piece {
                 segment: si,
-                kind,
+                kind: shape.kind,
                 length: cur_length,
                 lg_from_start: total,
                 radius: 0.0,
@@ -339,92 +280,283 @@ pub fn build(data: &TrackData) -> Result<Built, TrackError> {
                 radius_left: 0.0,
                 arc: 0.0,
                 center: [0.0, 0.0],
-                start_right: [xr, yr],
-                heading: alf,
+                start_right: pen.right,
+                heading: pen.heading,
                 center_angle: 0.0,
                 width: w,
                 z: [cur_zsl, cur_zsr, cur_zel, cur_zer],
                 surface,
                 sides: [SIDE_ZERO; 2],
                 zone: LapZone::Normal,
-                dir: [alf.cos(), alf.sin()],
+                dir: [pen.heading.cos(), pen.heading.sin()],
                 radial: [[0.0; 2]; 3],
             };
-            let (nxr, nyr, nxl, nyl);
-            match kind {
-                PieceKind::Straight => {
-                    let [c, s] = piece.dir;
-                    nxr = xr + cur_length * c;
-                    nyr = yr + cur_length * s;
-                    nxl = xl + cur_length * c;
-                    nyl = yl + cur_length * s;
-                }
-                PieceKind::Left => {
-                    let inner = radius - wi2;
-                    piece.radius = radius;
-                    piece.radius_right = radius + wi2;
-                    piece.radius_left = inner;
-                    piece.arc = cur_arc;
-                    let cx = xl - inner * alf.sin();
-                    let cy = yl + inner * alf.cos();
-                    piece.center = [cx, cy];
-                    piece.center_angle = alf - std::f64::consts::FRAC_PI_2;
-                    alf += cur_arc;
-                    nxl = cx + inner * alf.sin();
-                    nyl = cy - inner * alf.cos();
-                    nxr = cx + (inner + w) * alf.sin();
-                    nyr = cy - (inner + w) * alf.cos();
-                }
-                PieceKind::Right => {
-                    let inner = radius - wi2;
-                    piece.radius = radius;
-                    piece.radius_right = inner;
-                    piece.radius_left = radius + wi2;
-                    piece.arc = cur_arc;
-                    let cx = xr + inner * alf.sin();
-                    let cy = yr - inner * alf.cos();
-                    piece.center = [cx, cy];
-                    piece.center_angle = alf + std::f64::consts::FRAC_PI_2;
-                    alf -= cur_arc;
-                    nxl = cx - (inner + w) * alf.sin();
-                    nyl = cy + (inner + w) * alf.cos();
-                    nxr = cx - inner * alf.sin();
-                    nyr = cy + inner * alf.cos();
-                }
-            }
+            lay_piece(&mut piece, &mut pen, radius, cur_arc);
             piece.finish();
             for (side, state) in sides.iter().enumerate() {
-                let k = (state.end_width - state.start_width) / n;
-                let sw = state.start_width + step as f64 * k;
-                let ew = state.start_width + (step + 1) as f64 * k;
-                piece.sides[side] = SideGeom {
-                    border_width: state.border_width,
-                    border_surface: surface_id(&state.border_surface)?,
-                    side_start_width: sw,
-                    side_end_width: ew,
-                    side_surface: surface_id(&state.surface)?,
-                    banked: state.banked,
-                    curb: state.border_style == "curb",
-                    barrier_surface: surface_id(&state.barrier_surface)?,
-                    barrier_normal: [0.0, 0.0],
-                };
+                piece.sides[side] = side_geom(state, step, n, &mut surfaces)?;
             }
             for side in [Side::Right, Side::Left] {
                 piece.sides[side as usize].barrier_normal = barrier_normal(&piece, side);
             }
             total += piece.length;
             pieces.push(piece);
-            xr = nxr;
-            yr = nyr;
-            xl = nxl;
-            yl = nyl;
-            if kind != PieceKind::Straight {
+            if shape.kind != PieceKind::Straight {
                 radius += dradius;
             }
         }
     }
+    mark_lap_zones(&mut pieces, total);
+    Ok(Built {
+        pieces,
+        surface_names: surfaces.names,
+        materials: surfaces.materials,
+        length: total,
+    })
+}
 
-    for p in &mut pieces {
+/// A segment's kind, nominal length (`arc·(r + re)/2` for turns), radii and arc.
+fn shape(seg: &SegmentData) -> Result<Shape, String> {
+    let shape = match seg.kind {
+        SegmentKind::Str => Shape {
+            kind: PieceKind::Straight,
+            length: seg.lg.unwrap_or(0.0),
+            radius: 0.0,
+            radius_end: 0.0,
+            arc: 0.0,
+        },
+        SegmentKind::Lft | SegmentKind::Rgt => {
+            let r = seg.radius.unwrap_or(0.0);
+            let re = seg.end_radius.unwrap_or(r);
+            let arc = seg.arc_deg.unwrap_or(0.0).to_radians();
+            if !positive(r) || !positive(re) {
+                return Err(format!(
+                    "turn radius must be positive (radius {r}, end radius {re})"
+                ));
+            }
+            if !positive(arc) {
+                return Err(format!("turn arc must be positive, found {arc} rad"));
+            }
+            let kind = if seg.kind == SegmentKind::Lft {
+                PieceKind::Left
+            } else {
+                PieceKind::Right
+            };
+            Shape {
+                kind,
+                length: (r + re) / 2.0 * arc,
+                radius: r,
+                radius_end: re,
+                arc,
+            }
+        }
+    };
+    if !shape.length.is_finite() || shape.length <= 0.0 {
+        return Err(format!("length must be positive, found {}", shape.length));
+    }
+    Ok(shape)
+}
+
+/// Elevation and banking of the segment ends, then its profile: the number
+/// of pieces and the edges' end tangents. Updates the carried elevation.
+fn profile(
+    seg: &SegmentData,
+    shape: &Shape,
+    w: f64,
+    global_step: f64,
+    carried: &mut Elevation,
+) -> Profile {
+    let wi2 = w / 2.0;
+    let length = shape.length;
+    let mut zsl = carried.zel;
+    let mut zsr = carried.zer;
+    zsl = seg.z_start_left.unwrap_or(zsl);
+    zsr = seg.z_start_right.unwrap_or(zsr);
+    let mut zel = seg.z_end_left.unwrap_or(carried.zel);
+    let mut zer = seg.z_end_right.unwrap_or(carried.zer);
+    carried.grade = seg.grade.or(carried.grade);
+    let zs = match seg.z_start {
+        Some(z) => {
+            zsl = z;
+            zsr = z;
+            z
+        }
+        None => (zsl + zsr) / 2.0,
+    };
+    let ze = if let Some(z) = seg.z_end {
+        zel = z;
+        zer = z;
+        z
+    } else if let Some(g) = carried.grade {
+        zs + length * g
+    } else {
+        (zel + zer) / 2.0
+    };
+    let bank_s = seg
+        .banking_start_deg
+        .map_or((zsl - zsr).atan2(w), f64::to_radians);
+    let bank_e = seg
+        .banking_end_deg
+        .map_or((zel - zer).atan2(w), f64::to_radians);
+    zsl = zs + bank_s.tan() * wi2;
+    zsr = zs - bank_s.tan() * wi2;
+    zel = ze + bank_e.tan() * wi2;
+    zer = ze - bank_e.tan() * wi2;
+    carried.zel = zel;
+    carried.zer = zer;
+
+    let mut stgtl = carried.etgtl;
+    let mut stgtr = carried.etgtr;
+    let mut etgtl = carried.etgtl;
+    let mut etgtr = carried.etgtr;
+    let steps: usize;
+    if seg.profil.as_deref().unwrap_or("spline") == "spline" {
+        let mut n = seg.profil_steps.unwrap_or(1.0) as i64;
+        if n == 1 {
+            let step = seg.profil_steps_length.unwrap_or(global_step);
+            n = if step > 0.0 {
+                (length / step) as i64 + 1
+            } else {
+                1
+            };
+        }
+        steps = n.clamp(1, 100_000) as usize;
+        stgtl = seg.profil_start_tangent_left.unwrap_or(stgtl);
+        etgtl = seg.profil_end_tangent_left.unwrap_or(etgtl);
+        stgtr = seg.profil_start_tangent_right.unwrap_or(stgtr);
+        etgtr = seg.profil_end_tangent_right.unwrap_or(etgtr);
+        if let Some(t) = seg.profil_start_tangent {
+            stgtl = t;
+            stgtr = t;
+        }
+        if let Some(t) = seg.profil_end_tangent {
+            etgtl = t;
+            etgtr = t;
+        }
+    } else {
+        steps = 1;
+        stgtl = (zel - zsl) / length;
+        etgtl = stgtl;
+        stgtr = (zer - zsr) / length;
+        etgtr = stgtr;
+    }
+    carried.etgtl = etgtl;
+    carried.etgtr = etgtr;
+    Profile {
+        steps,
+        zs: [zsl, zsr],
+        ze: [zel, zer],
+        tangents: [
+            (stgtl * length, etgtl * length),
+            (stgtr * length, etgtr * length),
+        ],
+    }
+}
+
+/// Piece length, arc and radius step (harmonic-mean rule for spirals).
+fn piece_steps(shape: &Shape, steps: usize) -> (f64, f64, f64) {
+    let n = steps as f64;
+    let cur_arc = shape.arc / n;
+    let mut cur_length = shape.length / n;
+    let mut dradius = (shape.radius_end - shape.radius) / n;
+    if shape.radius_end != shape.radius && steps != 1 {
+        dradius = (shape.radius_end - shape.radius) / (n - 1.0);
+        let mut turned = 0.0;
+        let mut r = shape.radius;
+        for _ in 0..steps {
+            turned += cur_length / r;
+            r += dradius;
+        }
+        cur_length *= shape.arc / turned;
+    }
+    (cur_length, cur_arc, dradius)
+}
+
+/// The planar geometry of one piece from the pen's corners and heading;
+/// moves the pen to the piece's end.
+fn lay_piece(piece: &mut Piece, pen: &mut Pen, radius: f64, cur_arc: f64) {
+    let w = piece.width;
+    let wi2 = w / 2.0;
+    let [xr, yr] = pen.right;
+    let [xl, yl] = pen.left;
+    let alf = pen.heading;
+    let cur_length = piece.length;
+    let (nxr, nyr, nxl, nyl);
+    match piece.kind {
+        PieceKind::Straight => {
+            let [c, s] = piece.dir;
+            nxr = xr + cur_length * c;
+            nyr = yr + cur_length * s;
+            nxl = xl + cur_length * c;
+            nyl = yl + cur_length * s;
+        }
+        PieceKind::Left => {
+            let inner = radius - wi2;
+            piece.radius = radius;
+            piece.radius_right = radius + wi2;
+            piece.radius_left = inner;
+            piece.arc = cur_arc;
+            let cx = xl - inner * alf.sin();
+            let cy = yl + inner * alf.cos();
+            piece.center = [cx, cy];
+            piece.center_angle = alf - std::f64::consts::FRAC_PI_2;
+            pen.heading += cur_arc;
+            let alf = pen.heading;
+            nxl = cx + inner * alf.sin();
+            nyl = cy - inner * alf.cos();
+            nxr = cx + (inner + w) * alf.sin();
+            nyr = cy - (inner + w) * alf.cos();
+        }
+        PieceKind::Right => {
+            let inner = radius - wi2;
+            piece.radius = radius;
+            piece.radius_right = inner;
+            piece.radius_left = radius + wi2;
+            piece.arc = cur_arc;
+            let cx = xr + inner * alf.sin();
+            let cy = yr - inner * alf.cos();
+            piece.center = [cx, cy];
+            piece.center_angle = alf + std::f64::consts::FRAC_PI_2;
+            pen.heading -= cur_arc;
+            let alf = pen.heading;
+            nxl = cx - (inner + w) * alf.sin();
+            nyl = cy + (inner + w) * alf.cos();
+            nxr = cx - inner * alf.sin();
+            nyr = cy + inner * alf.cos();
+        }
+    }
+    pen.right = [nxr, nyr];
+    pen.left = [nxl, nyl];
+}
+
+/// One side of piece `step` of `n` of a segment: border, side (its width
+/// stepped linearly along the segment) and barrier.
+fn side_geom(
+    state: &SideState,
+    step: usize,
+    n: f64,
+    surfaces: &mut SurfaceTable<'_>,
+) -> Result<SideGeom, TrackError> {
+    let k = (state.end_width - state.start_width) / n;
+    let sw = state.start_width + step as f64 * k;
+    let ew = state.start_width + (step + 1) as f64 * k;
+    Ok(SideGeom {
+        border_width: state.border_width,
+        border_surface: surfaces.id(&state.border_surface)?,
+        side_start_width: sw,
+        side_end_width: ew,
+        side_surface: surfaces.id(&state.surface)?,
+        banked: state.banked,
+        curb: state.border_style == "curb",
+        barrier_surface: surfaces.id(&state.barrier_surface)?,
+        barrier_normal: [0.0, 0.0],
+    })
+}
+
+/// TORCS's lap flags: LAST if a piece ends within the last 50 m of the lap,
+/// START if it starts within the first 50 m.
+fn mark_lap_zones(pieces: &mut [Piece], total: f64) {
+    for p in pieces {
         p.zone = if p.lg_from_start + p.length > total - 50.0 {
             LapZone::Last
         } else if p.lg_from_start < 50.0 {
@@ -433,12 +565,6 @@ pub fn build(data: &TrackData) -> Result<Built, TrackError> {
             LapZone::Normal
         };
     }
-    Ok(Built {
-        pieces,
-        surface_names,
-        materials,
-        length: total,
-    })
 }
 
 const SIDE_ZERO: SideGeom = SideGeom {
