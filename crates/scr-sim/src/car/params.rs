@@ -33,6 +33,48 @@ pub struct TorquePoint {
     pub torque: f64,
 }
 
+/// One damper direction (bump or rebound): TORCS's two-slope law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DamperRate {
+    /// Slow rate below the threshold, N·s/m (`slow bump` / `slow rebound`).
+    pub slow: f64,
+    /// Fast rate above it, N·s/m (`fast bump` / `fast rebound`).
+    pub fast: f64,
+    /// Threshold speed, m/s (`bump theshold` / `rebound theshold`, 0.5).
+    pub threshold: f64,
+}
+
+impl DamperRate {
+    /// Force magnitude at damper speed `v ≥ 0` (`susp.cpp` : damperForce).
+    #[inline]
+    pub(crate) fn force(&self, v: f64) -> f64 {
+        if v < self.threshold {
+            self.slow * v
+        } else {
+            self.fast * v + (self.slow - self.fast) * self.threshold
+        }
+    }
+}
+
+/// The suspension of one axle and the body inertias the vertical motion needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Suspension {
+    /// Bellcrank (motion ratio) `b`: the damper moves `b` times the wheel.
+    pub bellcrank: f64,
+    /// Damper in bump (compression), front and rear axle.
+    pub bump: [DamperRate; 2],
+    /// Damper in rebound (extension), front and rear axle.
+    pub rebound: [DamperRate; 2],
+    /// Suspension course, m, in damper units (`suspension course`).
+    pub course: f64,
+    /// Unsprung mass of one wheel, kg (`mass`, default 20).
+    pub wheel_mass: f64,
+    /// Roll inertia, kg·m²: `m_dry·(W² + H²)/12` (simuv2 `Iinv.x`).
+    pub roll_inertia: f64,
+    /// Pitch inertia, kg·m²: `m_dry·(L² + H²)/12` (simuv2 `Iinv.y`).
+    pub pitch_inertia: f64,
+}
+
 /// A wing: simuv2 `Front Wing` / `Rear Wing` sections.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wing {
@@ -92,6 +134,9 @@ pub struct CarParams {
     pub wheel_rate: f64,
     /// Static wheel loads with the dry mass, N (simuv2 `weight0`).
     pub static_load: [f64; 4],
+    /// Dampers, wheel mass, course and body inertias: how the suspension
+    /// answers surface roughness (`Front/Rear Suspension`, `<wheel>/mass`).
+    pub suspension: Suspension,
 
     // ---- tyres and wheels --------------------------------------------------
     /// Rolling radius, m: `rim diameter/2 + tire width·tire height-width ratio`.
@@ -201,6 +246,22 @@ impl CarParams {
         let r_front = 18.0 * inch / 2.0 + 0.255 * 0.40;
         let r_rear = 18.0 * inch / 2.0 + 0.330 * 0.30;
         let camber = |deg: f64| 1.0 + 0.05 * (-18.0 * deg.to_radians()).sin();
+        // Dampers in lbs/in/s, read by TORCS as lbs/in/s × 0.45359/0.0254.
+        let damper = |slow: f64, fast: f64| DamperRate {
+            slow: slow * lbs / inch,
+            fast: fast * lbs / inch,
+            threshold: 0.5,
+        };
+        let body_height = 1.10; // Car/body height, for the roll and pitch inertias
+        let suspension = Suspension {
+            bellcrank,
+            bump: [damper(400.0, 60.0), damper(300.0, 60.0)],
+            rebound: [damper(300.0, 60.0), damper(400.0, 60.0)],
+            course: 0.2,
+            wheel_mass: 20.0,
+            roll_inertia: mass * (body_width * body_width + body_height * body_height) / 12.0,
+            pitch_inertia: mass * (body_length * body_length + body_height * body_height) / 12.0,
+        };
         let (cf, cr) = (camber(-4.0), camber(-3.0));
 
         // Brake System/max pressure 29000 kPa, front-rear brake repartition 0.54;
@@ -263,6 +324,7 @@ impl CarParams {
             ride_height: [0.09, 0.105],
             wheel_rate: spring * bellcrank * bellcrank,
             static_load,
+            suspension,
             wheel_radius: [r_front, r_front, r_rear, r_rear],
             tyre_mu: [1.6; 4],
             operating_load: static_load.map(|w| 1.2 * w),
@@ -338,6 +400,9 @@ mod tests {
             p.wheel_rate
         );
         assert!((p.camber_factor[0] - 1.0476).abs() < 1e-4);
+        assert!((p.suspension.bump[0].slow - 7143.3).abs() < 0.5);
+        assert!((p.suspension.roll_inertia - 476.6).abs() < 0.5);
+        assert!((p.suspension.pitch_inertia - 2073.9).abs() < 0.5);
         assert!((p.camber_factor[2] - 1.0405).abs() < 1e-4);
         assert!((p.driven_wheel_inertia[gear_slot(1)] - 1.555).abs() < 1e-3);
         assert!((p.driven_wheel_inertia[gear_slot(6)] - 1.392).abs() < 1e-3);
