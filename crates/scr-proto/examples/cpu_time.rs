@@ -36,7 +36,17 @@ fn measure(name: &str, iterations: u32, mut op: impl FnMut()) {
     println!("| {name} | {cpu} | {wall:.0} |");
 }
 
+const USAGE: &str = "\
+Per-message on-CPU cost of the parse and encode hot paths (Linux only for the CPU
+column, from /proc/thread-self/schedstat).
+
+usage: cargo run --release -p scr-proto --example cpu_time";
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     let mut frame = SensorFrame::default();
     frame.parse_into(CAPTURED, Strictness::Strict).unwrap();
     let mut out = Vec::with_capacity(1024);

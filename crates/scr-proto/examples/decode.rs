@@ -48,7 +48,19 @@ fn decode(line: &[u8]) -> Decoded {
     Decoded::Error(sensors.to_string())
 }
 
+const USAGE: &str = "\
+Reads one raw SCR message per line from stdin and prints one JSON object per line:
+{\"sensors\": ...}, {\"control\": \"Restart\"}, {\"action\": ...}, {\"identification\": ...}, or
+{\"error\": \"...\"} for a line that is none of these (and carries on). A written \\0 is read
+as a NUL byte.
+
+usage: cargo run -p scr-proto --example decode < messages.txt";
+
 fn main() -> std::io::Result<()> {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return Ok(());
+    }
     let stdin = std::io::stdin().lock();
     let mut stdout = std::io::stdout().lock();
     for line in stdin.split(b'\n') {

@@ -16,7 +16,17 @@ use scr_proto::{SensorFrame, Strictness};
 /// Line 100 of `sensors-first-200.txt`, as in the criterion bench.
 const CAPTURED: &[u8] = include_bytes!("../benches/captured-line-100.txt");
 
+const USAGE: &str = "\
+A fixed loop of sensor-message parses, for counting instructions (callgrind): divide the
+parse_into inclusive count by the iterations.
+
+usage: target/release/examples/parse_loop [iterations]";
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     let iterations: u32 = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())

@@ -7,7 +7,6 @@
 //! readings out of the 19 `track` values. [`AngleSelection`] does both.
 
 use crate::error::AngleError;
-use crate::identification::Identification;
 
 /// The angles the server uses when the identification gives none (or too
 /// few): -90 to 90 in steps of 10 degrees.
@@ -32,7 +31,8 @@ pub const THESIS_ANGLES: [f64; 7] = [-90.0, -60.0, -30.0, 0.0, 30.0, 60.0, 90.0]
 /// The free slots are filled from [`CLIENT_DEFAULT_ANGLES`] and the 19 are
 /// sorted from left (-90) to right, as the standard layout is; so for
 /// [`THESIS_ANGLES`] the result is exactly the standard layout, with
-/// `indices = [0, 2, 4, 9, 14, 16, 18]`.
+/// `indices = [0, 2, 4, 9, 14, 16, 18]`. Send it with
+/// [`Identification::for_selection`](crate::Identification::for_selection).
 ///
 /// ```
 /// use scr_proto::{AngleSelection, THESIS_ANGLES, CLIENT_DEFAULT_ANGLES};
@@ -91,10 +91,5 @@ impl<const N: usize> AngleSelection<N> {
     /// The wanted readings out of a frame's 19 `track` values.
     pub fn select(&self, track: &[f64; 19]) -> [f64; N] {
         self.indices.map(|i| track[i])
-    }
-
-    /// The identification to send with this layout.
-    pub fn identification(&self, id: impl Into<String>) -> Identification {
-        Identification::new(id, self.angles)
     }
 }

@@ -37,6 +37,14 @@ pub enum ParseError {
         field: &'static str,
         index: usize,
     },
+    /// A value that is NaN or infinite (`nan`, `inf`, or beyond `f64`'s range): no sensor
+    /// is, so the message is refused rather than passed on to a learner.
+    #[error("byte {offset}: field `{field}` value {index} is not a finite number")]
+    NotFinite {
+        offset: usize,
+        field: &'static str,
+        index: usize,
+    },
     /// The same field twice in a message parsed strictly.
     #[error("byte {offset}: field `{field}` appears a second time")]
     Duplicate { offset: usize, field: &'static str },

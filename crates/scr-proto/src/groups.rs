@@ -79,6 +79,8 @@ pub(crate) enum Real {
     Value(f64),
     /// A token at this offset that is not a number.
     Bad(usize),
+    /// A number at this offset that is NaN or infinite (`nan`, `-inf`, `1e999`).
+    NotFinite(usize),
     /// The group's `)`.
     Close,
 }
@@ -192,9 +194,17 @@ impl<'a> Cursor<'a> {
                 let at = self.pos();
                 let (value, used) = scan_float(self.rest);
                 self.rest = self.rest.get(used..).unwrap_or_default();
+                // A server never sends NaN or infinity for a sensor (docs/protocol.md).
+                let real = |v: f64| {
+                    if v.is_finite() {
+                        Real::Value(v)
+                    } else {
+                        Real::NotFinite(at)
+                    }
+                };
                 match (value, self.rest.first()) {
-                    (Some(v), None) => Ok(Real::Value(v)),
-                    (Some(v), Some(&b)) if is_delimiter(b) => Ok(Real::Value(v)),
+                    (Some(v), None) => Ok(real(v)),
+                    (Some(v), Some(&b)) if is_delimiter(b) => Ok(real(v)),
                     _ => {
                         self.token();
                         Ok(Real::Bad(at))

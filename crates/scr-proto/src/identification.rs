@@ -1,7 +1,7 @@
 //! The client → server identification: `SCR(init a1 a2 … a19)`.
 
 use crate::MAX_MESSAGE_LEN;
-use crate::angles::{CLIENT_DEFAULT_ANGLES, SERVER_DEFAULT_ANGLES};
+use crate::angles::{AngleSelection, CLIENT_DEFAULT_ANGLES, SERVER_DEFAULT_ANGLES};
 use crate::error::{EncodeError, ParseError};
 use crate::groups::{Cursor, Item, before_nul, is_blank, is_space};
 use crate::istream::{extract_f32, is_c_space};
@@ -29,6 +29,16 @@ impl Default for Identification {
             id: DEFAULT_ID.to_owned(),
             angles: CLIENT_DEFAULT_ANGLES,
         }
+    }
+}
+
+impl Identification {
+    /// The identification to send for `selection`'s layout.
+    pub fn for_selection<const N: usize>(
+        id: impl Into<String>,
+        selection: &AngleSelection<N>,
+    ) -> Self {
+        Self::new(id, selection.angles)
     }
 }
 

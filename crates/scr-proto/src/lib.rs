@@ -49,3 +49,8 @@ pub const DEFAULT_TIMEOUT_US: u64 = 10_000;
 /// Nominal simulated time between two sensor messages, in seconds. Because
 /// the server adds 0.002 s steps in floating point, many ticks are 22 ms.
 pub const TICK_SECONDS: f64 = 0.02;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -400,6 +400,13 @@ impl SensorFrame {
                         index,
                     });
                 }
+                Real::NotFinite(offset) => {
+                    return Err(ParseError::NotFinite {
+                        offset,
+                        field: name,
+                        index,
+                    });
+                }
                 Real::Close => {
                     return Err(ParseError::WrongCount {
                         offset: open,

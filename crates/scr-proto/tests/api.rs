@@ -172,8 +172,33 @@ fn trailing_nul_and_special_values_are_accepted() {
     let mut text = full_message();
     text.push(0);
     assert!(SensorFrame::parse(&text, Strictness::Strict).is_ok());
-    let f = SensorFrame::parse(b"(angle nan)(rpm -inf)(z -0)", Strictness::Lenient).unwrap();
-    assert!(f.angle.is_nan() && f.rpm == f64::NEG_INFINITY && f.z.is_sign_negative());
+    let f = SensorFrame::parse(b"(angle -0)(z -0)", Strictness::Lenient).unwrap();
+    assert!(f.angle.is_sign_negative() && f.z.is_sign_negative());
+}
+
+#[test]
+fn nan_and_infinite_sensor_values_are_errors_naming_the_field() {
+    for (text, field, index, offset) in [
+        (&b"(angle nan)"[..], "angle", 0, 7),
+        (b"(rpm -inf)", "rpm", 0, 5),
+        (b"(angle 0)(track 1 2 inf 4)", "track", 2, 20),
+        (b"(speedX 1e999)", "speedX", 0, 8),
+        (b"(z -nan)", "z", 0, 3),
+    ] {
+        let e = SensorFrame::parse(text, Strictness::Lenient).unwrap_err();
+        assert_eq!(
+            e,
+            ParseError::NotFinite {
+                offset,
+                field,
+                index
+            },
+            "{}",
+            String::from_utf8_lossy(text)
+        );
+        assert!(e.to_string().contains(&format!("field `{field}`")), "{e}");
+        assert!(e.to_string().contains("not a finite number"), "{e}");
+    }
 }
 
 #[test]
@@ -348,7 +373,10 @@ fn angle_selection_builds_19_angles_containing_the_wanted_ones() {
     let mut track = [0.0; 19];
     track[odd.indices[1]] = 42.0;
     assert_eq!(odd.select(&track)[1], 42.0);
-    assert_eq!(odd.identification("SCR").angles, odd.angles);
+    assert_eq!(
+        Identification::for_selection("SCR", &odd).angles,
+        odd.angles
+    );
     let many: [f64; 20] = std::array::from_fn(|i| i as f64);
     assert_eq!(
         AngleSelection::new(many),
