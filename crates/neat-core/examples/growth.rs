@@ -7,7 +7,18 @@
 mod thesis_generation;
 use thesis_generation::{config, genes_per_genome, grown};
 
+const USAGE: &str = "\
+How genomes grow: mean node and connection genes per genome and the species count after
+`gens` generations of the thesis config (fitness: sum of enabled weights), over seeds
+1..=seeds: mean, median and standard deviation across seeds.
+
+usage: cargo run -p neat-core --release --example growth -- [pop_size] [gens] [seeds]";
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return Ok(());
+    }
     let mut args = std::env::args().skip(1);
     let pop_size: usize = args.next().map_or(Ok(150), |s| s.parse())?;
     let gens: usize = args.next().map_or(Ok(20), |s| s.parse())?;

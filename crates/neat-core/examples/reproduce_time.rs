@@ -39,7 +39,18 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static COUNTING: Counting = Counting;
 
+const USAGE: &str = "\
+Time and heap allocations of one reproduce + speciate generation with the thesis config
+(the protocol of benches/peers/neat/bench_neat_python.py), summed over the seeds.
+
+usage: cargo run -p neat-core --release --example reproduce_time -- [pop_size] [seeds] [reps]
+  reps 0: only grow the populations (the baseline of an instruction count)";
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return Ok(());
+    }
     let mut args = std::env::args().skip(1);
     let pop_size: usize = args.next().map_or(Ok(150), |s| s.parse())?;
     let seeds: u64 = args.next().map_or(Ok(10), |s| s.parse())?;

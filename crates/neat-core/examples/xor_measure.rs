@@ -24,7 +24,19 @@ fn fitness(genome: &Genome, config: &Config) -> f64 {
     4.0 - err
 }
 
+const USAGE: &str = "\
+Success rate, median generations and time per generation of XOR over many seeds; prints
+one line of key=value figures, the last (per_seed) each seed's solving generation
+(`-`: unsolved).
+
+usage: cargo run -p neat-core --release --example xor_measure -- [seeds] [max_gens] [config.ini]
+  defaults: 30 seeds, 300 generations, configs/xor.ini";
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return Ok(());
+    }
     let mut args = std::env::args().skip(1);
     let seeds: u64 = args.next().map_or(Ok(30), |s| s.parse())?;
     let max_gens: usize = args.next().map_or(Ok(300), |s| s.parse())?;

@@ -17,8 +17,8 @@ use crate::aggregations::Aggregation;
 use crate::attributes::{
     BoolAttributeConfig, ChoiceAttributeConfig, FloatAttributeConfig, InitType,
 };
-use crate::genes::NodeKey;
 use crate::ini::{Ini, IniError};
+use crate::keys::NodeKey;
 
 /// What went wrong reading a config.
 #[derive(Debug, Error)]

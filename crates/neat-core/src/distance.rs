@@ -110,3 +110,46 @@ fn merge_bounded<K: Ord, V>(
     }
     Some((sum, disjoint))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::genome::NodeIndexer;
+    use crate::rng::NeatRng;
+
+    #[test]
+    fn bounded_distance_agrees_with_distance() {
+        let c = Config::thesis_neat().genome;
+        let mut rng = NeatRng::seed_from_u64(8);
+        let mut ix = NodeIndexer::new(&c);
+        let mut pool: Vec<Genome> = (0..6)
+            .map(|k| Genome::new_initial(k, &c, &mut ix, &mut rng))
+            .collect();
+        for _ in 0..10 {
+            for g in pool.iter_mut() {
+                g.mutate(&c, &mut ix, &mut rng);
+            }
+        }
+        for a in &pool {
+            for b in &pool {
+                let d = a.distance(b, &c);
+                for bound in [
+                    0.0,
+                    d * 0.5,
+                    d,
+                    d * 1.000001 + 1e-12,
+                    d * 2.0,
+                    f64::INFINITY,
+                ] {
+                    let expected = (d < bound).then_some(d);
+                    assert_eq!(
+                        distance_below(a, b, &c, bound),
+                        expected,
+                        "d {d} bound {bound}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -5,15 +5,8 @@ use serde::{Deserialize, Serialize};
 use crate::activations::Activation;
 use crate::aggregations::Aggregation;
 use crate::config::GenomeConfig;
+pub use crate::keys::{ConnectionKey, NodeKey};
 use crate::rng::NeatRng;
-
-/// A node key: input pins are `-1..=-num_inputs`, outputs `0..num_outputs`, hidden nodes
-/// get fresh keys from a population-wide counter (as neat-python).
-pub type NodeKey = i64;
-
-/// A connection key `(source, target)`. As in neat-python 0.92 it is also the gene's
-/// innovation identity: crossover and distance match connection genes by this key.
-pub type ConnectionKey = (NodeKey, NodeKey);
 
 /// A hidden or output node.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

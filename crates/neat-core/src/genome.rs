@@ -471,13 +471,6 @@ impl Genome {
         node_distance + connection_distance
     }
 
-    /// [`Genome::distance`] if it is `< bound`, else `None`, stopping as soon as the
-    /// partial sum shows it cannot be (exact: a returned value equals `distance`).
-    /// Speciation only needs distances below the threshold or the best so far.
-    pub fn distance_below(&self, other: &Genome, config: &GenomeConfig, bound: f64) -> Option<f64> {
-        crate::distance::distance_below(self, other, config, bound)
-    }
-
     /// `(number of node genes, number of enabled connections)`, as neat-python's `size`.
     pub fn size(&self) -> (usize, usize) {
         (
@@ -691,41 +684,6 @@ mod tests {
         assert!((a.distance(&b, &c) - expected).abs() < 1e-12);
         assert!((b.distance(&a, &c) - expected).abs() < 1e-12, "symmetric");
         assert_eq!(a.distance(&a, &c), 0.0);
-    }
-
-    #[test]
-    fn bounded_distance_agrees_with_distance() {
-        let c = Config::thesis_neat().genome;
-        let mut rng = NeatRng::seed_from_u64(8);
-        let mut ix = NodeIndexer::new(&c);
-        let mut pool: Vec<Genome> = (0..6)
-            .map(|k| Genome::new_initial(k, &c, &mut ix, &mut rng))
-            .collect();
-        for _ in 0..10 {
-            for g in pool.iter_mut() {
-                g.mutate(&c, &mut ix, &mut rng);
-            }
-        }
-        for a in &pool {
-            for b in &pool {
-                let d = a.distance(b, &c);
-                for bound in [
-                    0.0,
-                    d * 0.5,
-                    d,
-                    d * 1.000001 + 1e-12,
-                    d * 2.0,
-                    f64::INFINITY,
-                ] {
-                    let expected = (d < bound).then_some(d);
-                    assert_eq!(
-                        a.distance_below(b, &c, bound),
-                        expected,
-                        "d {d} bound {bound}"
-                    );
-                }
-            }
-        }
     }
 
     #[test]

@@ -9,7 +9,7 @@
 //! use neat_core::{Config, FeedForwardNetwork, Population};
 //!
 //! let config = Config::from_file("xor.ini").unwrap();
-//! let mut pop = Population::new(config, 42);
+//! let mut pop = Population::new(config, 3);
 //! let winner = pop
 //!     .run_per_genome(
 //!         |genome, config| {
@@ -52,6 +52,8 @@ pub mod genome;
 pub mod graphs;
 /// The configparser-compatible INI reader.
 pub mod ini;
+/// Node and connection keys (re-exported by [`genes`]).
+mod keys;
 /// Networks built from genomes.
 pub mod nn;
 /// Serial and parallel evaluation of a generation.
@@ -85,3 +87,8 @@ pub use population::{Population, PopulationError};
 pub use reporting::{Reporter, StdOutReporter};
 pub use species::{SpeciesKey, SpeciesSet};
 pub use statistics::StatisticsReporter;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
+use crate::distance::distance_below;
 use crate::genome::{Genome, GenomeKey};
 
 /// A species key: a counter from 1.
@@ -97,7 +98,7 @@ impl SpeciesSet {
             let mut best: Option<(f64, usize)> = None;
             for &i in order.iter().filter(|&&i| unspeciated[i]) {
                 let bound = best.map_or(f64::INFINITY, |(bd, _)| bd);
-                if let Some(d) = s.representative.distance_below(&population[i].1, gc, bound) {
+                if let Some(d) = distance_below(&s.representative, &population[i].1, gc, bound) {
                     best = Some((d, i));
                 } else if best.is_none() {
                     // Only an infinite or NaN distance lands here; keep the first genome.
@@ -120,9 +121,7 @@ impl SpeciesSet {
             }
             let g = &population[i].1;
             let distance = |slot: usize, bound: f64| {
-                population[assignments[slot].1]
-                    .1
-                    .distance_below(g, gc, bound)
+                distance_below(&population[assignments[slot].1].1, g, gc, bound)
             };
             let mut best: Option<(f64, usize)> =
                 hint.and_then(|h| distance(h, threshold).map(|d| (d, h)));

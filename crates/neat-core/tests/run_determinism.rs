@@ -2,6 +2,9 @@
 //! serial; checkpoint + restore resumes exactly; exact population size; termination
 //! and extinction rules.
 
+use std::path::{Path, PathBuf};
+
+use neat_core::checkpoint::CheckpointError;
 use neat_core::parallel::evaluate_serial;
 use neat_core::{Config, FeedForwardNetwork, Genome, Population, PopulationError};
 
@@ -91,18 +94,122 @@ fn periodic_checkpoints_are_labelled_with_the_next_generation() {
     assert!(dir.path().join("neat-checkpoint-2").exists());
 }
 
+/// A saved checkpoint of a short run, and its bytes.
+fn saved_checkpoint(dir: &Path) -> (PathBuf, Vec<u8>) {
+    let path = dir.join("checkpoint.neat");
+    run_serial(1, 2).save_checkpoint(&path).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    (path, bytes)
+}
+
+/// Restores from `bytes` written at `path`; the error, which must name the file.
+fn refused(path: &Path, bytes: &[u8]) -> CheckpointError {
+    std::fs::write(path, bytes).unwrap();
+    let err = Population::restore_checkpoint(path).unwrap_err();
+    assert!(
+        err.to_string().contains(&path.display().to_string()),
+        "the error names the file: {err}"
+    );
+    err
+}
+
+fn file_names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
 #[test]
-fn corrupt_checkpoints_are_errors() {
+fn a_flipped_bit_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("bad");
-    std::fs::write(&path, b"hello world, not a checkpoint").unwrap();
-    assert!(Population::restore_checkpoint(&path).is_err());
-    let good = dir.path().join("good");
-    run_serial(1, 1).save_checkpoint(&good).unwrap();
-    let mut data = std::fs::read(&good).unwrap();
-    data.truncate(data.len() / 2);
-    std::fs::write(&good, data).unwrap();
-    assert!(Population::restore_checkpoint(&good).is_err());
+    let (path, good) = saved_checkpoint(dir.path());
+    for at in [24, good.len() / 2, good.len() - 1] {
+        let mut bad = good.clone();
+        bad[at] ^= 0x01;
+        let err = refused(&path, &bad);
+        assert!(
+            matches!(err, CheckpointError::Checksum { .. }),
+            "byte {at}: {err}"
+        );
+        assert!(err.to_string().contains("damaged"), "{err}");
+    }
+    std::fs::write(&path, &good).unwrap();
+    Population::restore_checkpoint(&path).unwrap();
+}
+
+#[test]
+fn a_truncated_checkpoint_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (path, good) = saved_checkpoint(dir.path());
+    for len in [0, 8, 23, 24, good.len() / 2, good.len() - 1] {
+        let err = refused(&path, &good[..len]);
+        assert!(
+            matches!(err, CheckpointError::Truncated { .. }),
+            "{len} bytes: {err}"
+        );
+        assert!(err.to_string().contains("truncated"), "{err}");
+    }
+    let mut longer = good;
+    longer.push(0);
+    assert!(matches!(
+        refused(&path, &longer),
+        CheckpointError::Truncated { .. }
+    ));
+}
+
+#[test]
+fn random_bytes_are_not_a_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("checkpoint.neat");
+    let mut x = 0x2545_F491_4F6C_DD1D_u64;
+    let random: Vec<u8> = (0..2048)
+        .map(|_| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x as u8
+        })
+        .collect();
+    let err = refused(&path, &random);
+    assert!(matches!(err, CheckpointError::BadMagic { .. }), "{err}");
+    assert!(
+        err.to_string().contains("not a neat-core checkpoint"),
+        "{err}"
+    );
+    let err = refused(&path, b"hello world, not a checkpoint");
+    assert!(matches!(err, CheckpointError::BadMagic { .. }), "{err}");
+}
+
+#[test]
+fn another_format_version_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (path, mut bytes) = saved_checkpoint(dir.path());
+    let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
+    bytes[8..12].copy_from_slice(&(version + 1).to_le_bytes());
+    let err = refused(&path, &bytes);
+    assert!(
+        matches!(err, CheckpointError::Version { found, expected, .. } if found == version + 1 && expected == version),
+        "{err}"
+    );
+    assert!(err.to_string().contains("format version"), "{err}");
+}
+
+#[test]
+fn saving_leaves_no_temporary_file_even_when_it_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let (path, good) = saved_checkpoint(dir.path());
+    assert_eq!(file_names(dir.path()), ["checkpoint.neat"]);
+    // A non-empty directory where the file should go: the rename fails after the write.
+    let blocked = dir.path().join("blocked");
+    std::fs::create_dir(&blocked).unwrap();
+    std::fs::write(blocked.join("inside"), b"x").unwrap();
+    let err = run_serial(1, 1).save_checkpoint(&blocked).unwrap_err();
+    assert!(err.to_string().contains("blocked"), "{err}");
+    assert_eq!(file_names(dir.path()), ["blocked", "checkpoint.neat"]);
+    assert_eq!(std::fs::read(&path).unwrap(), good);
 }
 
 #[test]

@@ -8,7 +8,7 @@ use thiserror::Error;
 
 use crate::activations::Activation;
 use crate::aggregations::Aggregation;
-use crate::config::{Config, OrphanNodes};
+use crate::config::{Config, GenomeConfig, OrphanNodes};
 use crate::genes::{ConnectionKey, NodeKey};
 use crate::genome::Genome;
 
@@ -74,20 +74,41 @@ pub struct FeedForwardNetwork {
 /// The working arrays of [`FeedForwardNetwork::create`], kept per thread: NEAT builds a
 /// network for every genome of every generation, and for small genomes (XOR) a dozen
 /// fresh vectors per build made allocation a quarter of a generation.
+///
+/// Each build stage is one method, run in order by [`FeedForwardNetwork::create`]; a node
+/// is named by its index in `node_keys` (the genome's node keys, ascending).
 #[derive(Default)]
 struct Scratch {
     node_keys: Vec<NodeKey>,
+    /// Enabled connections in key order: `(source, target index, weight)`, a source being
+    /// `-(input index) - 1` or a node index.
     edges: Vec<(i64, u32, f64)>,
-    in_start: Vec<u32>,
+    incoming: Incoming,
+    /// Write cursor per node while grouping the edges.
     fill: Vec<u32>,
-    in_edges: Vec<(i64, f64)>,
     required: Vec<bool>,
     stack: Vec<usize>,
     ready: Vec<bool>,
+    /// Node indices in evaluation order.
     order: Vec<usize>,
     pending: Vec<usize>,
     layer: Vec<usize>,
     slot_of_node: Vec<u32>,
+}
+
+/// Incoming edges per node in compressed-sparse-row form, each node's in key order.
+#[derive(Default)]
+struct Incoming {
+    /// Node `i`'s edges are `edges[start[i]..start[i + 1]]`.
+    start: Vec<u32>,
+    /// `(source, weight)`.
+    edges: Vec<(i64, f64)>,
+}
+
+impl Incoming {
+    fn of(&self, i: usize) -> &[(i64, f64)] {
+        &self.edges[self.start[i] as usize..self.start[i + 1] as usize]
+    }
 }
 
 thread_local! {
@@ -98,6 +119,188 @@ thread_local! {
 fn refill<T>(v: &mut Vec<T>, items: impl IntoIterator<Item = T>) {
     v.clear();
     v.extend(items);
+}
+
+/// The index of node `k` in the ascending `node_keys`.
+fn index_of(node_keys: &[NodeKey], k: NodeKey) -> Option<usize> {
+    node_keys.binary_search(&k).ok()
+}
+
+impl Scratch {
+    /// The genome's node keys, and its enabled edges in key order; fails on a missing
+    /// output or a connection to a node without a gene.
+    fn enabled_edges(&mut self, genome: &Genome, gc: &GenomeConfig) -> Result<(), NetworkError> {
+        let node_keys = &mut self.node_keys;
+        refill(node_keys, genome.nodes.keys().copied());
+        for o in 0..gc.num_outputs as NodeKey {
+            if index_of(node_keys, o).is_none() {
+                return Err(NetworkError::MissingOutput { node: o });
+            }
+        }
+        self.edges.clear();
+        for c in genome.connections.values().filter(|c| c.enabled) {
+            let (a, b) = c.key;
+            let dst = index_of(node_keys, b).ok_or(NetworkError::UnknownNode {
+                key: c.key,
+                node: b,
+            })?;
+            let src = if gc.is_input(a) {
+                a
+            } else {
+                index_of(node_keys, a).ok_or(NetworkError::UnknownNode {
+                    key: c.key,
+                    node: a,
+                })? as i64
+            };
+            self.edges.push((src, dst as u32, c.weight));
+        }
+        Ok(())
+    }
+
+    /// Incoming edges per node (CSR), each node's in key order.
+    fn group_incoming(&mut self) {
+        let n = self.node_keys.len();
+        let Incoming { start, edges } = &mut self.incoming;
+        refill(start, std::iter::repeat_n(0u32, n + 1));
+        for &(_, dst, _) in self.edges.iter() {
+            start[dst as usize + 1] += 1;
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        refill(&mut self.fill, start.iter().copied());
+        refill(edges, std::iter::repeat_n((0, 0.0), self.edges.len()));
+        for &(src, dst, w) in self.edges.iter() {
+            edges[self.fill[dst as usize] as usize] = (src, w);
+            self.fill[dst as usize] += 1;
+        }
+    }
+
+    /// Required: the outputs and every node with a path to one.
+    fn mark_required(&mut self, num_outputs: usize) {
+        let (required, stack) = (&mut self.required, &mut self.stack);
+        refill(required, std::iter::repeat_n(false, self.node_keys.len()));
+        refill(
+            stack,
+            (0..num_outputs as NodeKey).filter_map(|o| index_of(&self.node_keys, o)),
+        );
+        for &o in stack.iter() {
+            required[o] = true;
+        }
+        while let Some(i) = stack.pop() {
+            for &(src, _) in self.incoming.of(i) {
+                if src >= 0 && !required[src as usize] {
+                    required[src as usize] = true;
+                    stack.push(src as usize);
+                }
+            }
+        }
+    }
+
+    /// Layers: bias neurons (no enabled input) first, then rounds of ready nodes. With
+    /// `orphan_nodes = skip` (0.92, `bias_neurons` false) such nodes are never ready, so
+    /// nothing that depends on them is evaluated either, and an output left out reads 0.0.
+    fn order_layers(&mut self, bias_neurons: bool) {
+        let n = self.node_keys.len();
+        let Self {
+            incoming,
+            required,
+            ready,
+            order,
+            pending,
+            layer,
+            ..
+        } = self;
+        refill(ready, std::iter::repeat_n(false, n));
+        order.clear();
+        for i in 0..n {
+            if required[i] && incoming.of(i).is_empty() && bias_neurons {
+                ready[i] = true;
+                order.push(i);
+            }
+        }
+        refill(
+            pending,
+            (0..n).filter(|&i| required[i] && !ready[i] && !incoming.of(i).is_empty()),
+        );
+        loop {
+            layer.clear();
+            layer.extend(pending.iter().copied().filter(|&i| {
+                incoming
+                    .of(i)
+                    .iter()
+                    .all(|&(src, _)| src < 0 || ready[src as usize])
+            }));
+            if layer.is_empty() {
+                break;
+            }
+            for &i in layer.iter() {
+                ready[i] = true;
+            }
+            pending.retain(|&i| !ready[i]);
+            order.extend_from_slice(layer);
+        }
+    }
+
+    /// Slots: inputs (-1 → 0, -2 → 1, …), outputs, then evaluated hidden nodes; returns
+    /// the number of slots.
+    fn assign_slots(&mut self, gc: &GenomeConfig) -> usize {
+        let n_in = gc.num_inputs;
+        let mut slots = n_in + gc.num_outputs;
+        let slot_of_node = &mut self.slot_of_node;
+        refill(
+            slot_of_node,
+            std::iter::repeat_n(u32::MAX, self.node_keys.len()),
+        );
+        for (i, &k) in self.node_keys.iter().enumerate() {
+            if gc.is_output(k) {
+                slot_of_node[i] = (n_in as NodeKey + k) as u32;
+            }
+        }
+        for &i in self.order.iter() {
+            if slot_of_node[i] == u32::MAX {
+                slot_of_node[i] = slots as u32;
+                slots += 1;
+            }
+        }
+        slots
+    }
+
+    /// One evaluation per ordered node, its links (input pins first) in key order.
+    fn compile(&self, genome: &Genome) -> (Vec<NodeEval>, Vec<Link>) {
+        let mut evals = Vec::with_capacity(self.order.len());
+        let mut links = Vec::with_capacity(self.edges.len());
+        for &i in self.order.iter() {
+            let node = &genome.nodes[&self.node_keys[i]];
+            let incoming = self.incoming.of(i);
+            let start = links.len() as u32;
+            let from_inputs = incoming.iter().take_while(|&&(src, _)| src < 0).count();
+            debug_assert!(incoming[from_inputs..].iter().all(|&(src, _)| src >= 0));
+            for &(src, w) in incoming {
+                let slot = if src < 0 {
+                    (-src - 1) as u32
+                } else {
+                    self.slot_of_node[src as usize]
+                };
+                links.push(Link {
+                    source: slot,
+                    weight: w,
+                });
+            }
+            evals.push(NodeEval {
+                key: self.node_keys[i],
+                slot: self.slot_of_node[i],
+                links_start: start,
+                inputs_end: start + from_inputs as u32,
+                links_end: links.len() as u32,
+                bias: node.bias,
+                response: node.response,
+                activation: node.activation,
+                aggregation: node.aggregation,
+            });
+        }
+        (evals, links)
+    }
 }
 
 impl FeedForwardNetwork {
@@ -116,159 +319,15 @@ impl FeedForwardNetwork {
         config: &Config,
         scratch: &mut Scratch,
     ) -> Result<Self, NetworkError> {
-        let Scratch {
-            node_keys,
-            edges,
-            in_start,
-            fill,
-            in_edges,
-            required,
-            stack,
-            ready,
-            order,
-            pending,
-            layer,
-            slot_of_node,
-        } = scratch;
         let gc = &config.genome;
-        let n_in = gc.num_inputs;
-        refill(node_keys, genome.nodes.keys().copied());
-        let index_of = |k: NodeKey| node_keys.binary_search(&k).ok();
-        for o in 0..gc.num_outputs as NodeKey {
-            if index_of(o).is_none() {
-                return Err(NetworkError::MissingOutput { node: o });
-            }
-        }
-        let n = node_keys.len();
-
-        // Enabled edges in key order; a source is `-(input index) - 1` or a node index.
-        edges.clear();
-        for c in genome.connections.values().filter(|c| c.enabled) {
-            let (a, b) = c.key;
-            let dst = index_of(b).ok_or(NetworkError::UnknownNode {
-                key: c.key,
-                node: b,
-            })?;
-            let src = if gc.is_input(a) {
-                a
-            } else {
-                index_of(a).ok_or(NetworkError::UnknownNode {
-                    key: c.key,
-                    node: a,
-                })? as i64
-            };
-            edges.push((src, dst as u32, c.weight));
-        }
-        // Incoming edges per node (CSR), each node's in key order.
-        refill(in_start, std::iter::repeat_n(0u32, n + 1));
-        for &(_, dst, _) in edges.iter() {
-            in_start[dst as usize + 1] += 1;
-        }
-        for i in 0..n {
-            in_start[i + 1] += in_start[i];
-        }
-        refill(fill, in_start.iter().copied());
-        refill(in_edges, std::iter::repeat_n((0, 0.0), edges.len()));
-        for &(src, dst, w) in edges.iter() {
-            in_edges[fill[dst as usize] as usize] = (src, w);
-            fill[dst as usize] += 1;
-        }
-        let incoming = |i: usize| &in_edges[in_start[i] as usize..in_start[i + 1] as usize];
-
-        // Required: the outputs and every node with a path to one.
-        refill(required, std::iter::repeat_n(false, n));
-        refill(stack, (0..gc.num_outputs as NodeKey).filter_map(index_of));
-        for &o in stack.iter() {
-            required[o] = true;
-        }
-        while let Some(i) = stack.pop() {
-            for &(src, _) in incoming(i) {
-                if src >= 0 && !required[src as usize] {
-                    required[src as usize] = true;
-                    stack.push(src as usize);
-                }
-            }
-        }
-
-        // Layers: bias neurons (no enabled input) first, then rounds of ready nodes. With
-        // `orphan_nodes = skip` (0.92) such nodes are never ready, so nothing that
-        // depends on them is evaluated either, and an output left out reads 0.0.
-        let bias_neurons = gc.orphan_nodes == OrphanNodes::Bias;
-        refill(ready, std::iter::repeat_n(false, n));
-        order.clear();
-        for i in 0..n {
-            if required[i] && incoming(i).is_empty() && bias_neurons {
-                ready[i] = true;
-                order.push(i);
-            }
-        }
-        refill(
-            pending,
-            (0..n).filter(|&i| required[i] && !ready[i] && !incoming(i).is_empty()),
-        );
-        loop {
-            layer.clear();
-            layer.extend(pending.iter().copied().filter(|&i| {
-                incoming(i)
-                    .iter()
-                    .all(|&(src, _)| src < 0 || ready[src as usize])
-            }));
-            if layer.is_empty() {
-                break;
-            }
-            for &i in layer.iter() {
-                ready[i] = true;
-            }
-            pending.retain(|&i| !ready[i]);
-            order.extend_from_slice(layer);
-        }
-
-        // Slots: inputs (-1 → 0, -2 → 1, …), outputs, then evaluated hidden nodes.
-        let mut slots = n_in + gc.num_outputs;
-        refill(slot_of_node, std::iter::repeat_n(u32::MAX, n));
-        for (i, &k) in node_keys.iter().enumerate() {
-            if gc.is_output(k) {
-                slot_of_node[i] = (n_in as NodeKey + k) as u32;
-            }
-        }
-        for &i in order.iter() {
-            if slot_of_node[i] == u32::MAX {
-                slot_of_node[i] = slots as u32;
-                slots += 1;
-            }
-        }
-        let mut evals = Vec::with_capacity(order.len());
-        let mut links = Vec::with_capacity(edges.len());
-        for &i in order.iter() {
-            let node = &genome.nodes[&node_keys[i]];
-            let start = links.len() as u32;
-            let from_inputs = incoming(i).iter().take_while(|&&(src, _)| src < 0).count();
-            debug_assert!(incoming(i)[from_inputs..].iter().all(|&(src, _)| src >= 0));
-            for &(src, w) in incoming(i) {
-                let slot = if src < 0 {
-                    (-src - 1) as u32
-                } else {
-                    slot_of_node[src as usize]
-                };
-                links.push(Link {
-                    source: slot,
-                    weight: w,
-                });
-            }
-            evals.push(NodeEval {
-                key: node_keys[i],
-                slot: slot_of_node[i],
-                links_start: start,
-                inputs_end: start + from_inputs as u32,
-                links_end: links.len() as u32,
-                bias: node.bias,
-                response: node.response,
-                activation: node.activation,
-                aggregation: node.aggregation,
-            });
-        }
+        scratch.enabled_edges(genome, gc)?;
+        scratch.group_incoming();
+        scratch.mark_required(gc.num_outputs);
+        scratch.order_layers(gc.orphan_nodes == OrphanNodes::Bias);
+        let slots = scratch.assign_slots(gc);
+        let (evals, links) = scratch.compile(genome);
         Ok(Self {
-            num_inputs: n_in,
+            num_inputs: gc.num_inputs,
             num_outputs: gc.num_outputs,
             evals,
             links,
