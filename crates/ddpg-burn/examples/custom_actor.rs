@@ -1,11 +1,13 @@
 //! Plugging a custom actor into DDPG: a masked two-layer network, as a converted NEAT
 //! genome would be. `cargo run -p ddpg-burn --release --example custom_actor`
 
-use burn::module::Module;
+use burn::module::{Module, Param};
 use burn::nn::Linear;
 use burn::tensor::activation::{relu, tanh};
 use burn::tensor::{Device, Tensor, TensorData};
-use ddpg_burn::{Actor, Ddpg, DdpgConfig, Pendulum, seeded, seeded_linear, train};
+use ddpg_burn::{Actor, Ddpg, DdpgConfig, Pendulum, seeded, train};
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
 
 /// Two dense layers whose first-layer connections are partly switched off by a mask.
 #[derive(Module, Debug)]
@@ -40,7 +42,37 @@ impl Actor for MaskedActor {
     }
 }
 
+/// A `d_in → d_out` layer drawn from U(±bound) with a seeded generator (burn's own
+/// initializers draw from a global one, so runs would differ).
+fn seeded_linear(
+    d_in: usize,
+    d_out: usize,
+    bound: f32,
+    rng: &mut ChaCha8Rng,
+    device: &Device,
+) -> Linear {
+    let mut draw =
+        |n: usize| -> Vec<f32> { (0..n).map(|_| rng.random_range(-bound..=bound)).collect() };
+    let weight = TensorData::new(draw(d_in * d_out), [d_in, d_out]);
+    let bias = TensorData::new(draw(d_out), [d_out]);
+    Linear {
+        weight: Param::from_tensor(Tensor::from_data(weight, device)),
+        bias: Some(Param::from_tensor(Tensor::from_data(bias, device))),
+    }
+}
+
+const USAGE: &str = "\
+Trains DDPG on the built-in pendulum for 1000 steps with a custom actor: a two-layer
+network with part of its first-layer connections masked off (as a converted NEAT genome
+would be), and checks that the masked weights stay zero.
+
+usage: cargo run -p ddpg-burn --release --example custom_actor";
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     let device = Device::flex();
     let mut rng = seeded(7, 0);
     let (obs, hidden, act) = (3, 16, 1);

@@ -63,7 +63,18 @@ fn full_agent(backend: Backend) -> Ddpg<MlpActor> {
     agent
 }
 
+const USAGE: &str = "\
+Per-call CPU time (not wall time, from /proc/thread-self/schedstat; Linux only) of
+acting and of one DDPG update with the thesis's networks, per backend.
+
+usage: cargo run -p ddpg-burn --release --example ddpg_cpu_time [--features ndarray] [-- update]
+  update   time the update alone over many rounds (for a profiler)";
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     if std::env::args().nth(1).as_deref() == Some("update") {
         let mut agent = full_agent(Backend::Flex);
         // 400 calls a round: the thread's CPU clock ticks in 4 ms steps (10 µs a call).

@@ -97,7 +97,21 @@ fn eval_sb3_starts(agent: &Ddpg<MlpActor>) -> f32 {
     total / SB3_EVAL_STARTS.len() as f32
 }
 
+const USAGE: &str = "\
+DDPG on Pendulum-v1 with the thesis's networks: prints a learning curve
+(seed,env_steps,eval_mean_return,wall_s lines, each evaluation 10 deterministic episodes
+of the frozen actor), then a summary per seed.
+
+usage: cargo run -p ddpg-burn --release --example pendulum -- [steps] [seeds] [eval_every] [first_seed]
+           [--critic-action second|input] [--output-init paper|fan-in]
+  defaults: 20000 steps, 3 seeds, evaluation every 2000 steps, first seed 0, the crate's
+  default critic layout and output initialisation";
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     let (args, base) = parse_args();
     let steps = args.first().copied().unwrap_or(20_000);
     let seeds = args.get(1).copied().unwrap_or(3);

@@ -1,13 +1,18 @@
-//! Rollback to the last good state, and saving/loading the whole agent to one file.
+//! Saving and loading the whole agent to one file.
 //!
 //! A file holds the config, counters, noise state, RNG positions, the four networks
 //! (burn `ModuleRecord`s, which keep parameter ids) and both Adam states (burn
-//! `OptimizerRecord`s, keyed by those ids), and optionally the replay buffer. It is
-//! written to `<path>.tmp` and renamed into place, so a crash never leaves half a file.
+//! `OptimizerRecord`s, keyed by those ids), and optionally the replay buffer, encoded with
+//! postcard. In front of it a 24-byte header: the magic `DDPGCKPT`, the format version
+//! (`u32`), the payload's length (`u64`) and its CRC-32 (`u32`), all little-endian. A file
+//! of another kind, another version, cut short or with a flipped bit is refused with an
+//! error that names it and says which. Files are written to a temporary file in the same
+//! directory, flushed, renamed into place and the directory flushed, so a crash leaves
+//! either the old file or the new one, and an error leaves no temporary file behind.
 
 use std::fs;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use burn::module::Module;
 use burn::optim::ModuleOptimizer;
@@ -15,46 +20,29 @@ use burn::store::ModuleRecord;
 use burn::tensor::Bytes;
 use serde::{Deserialize, Serialize};
 
-use crate::actor::Actor;
-use crate::agent::{Ddpg, OptimizerSlot, adam};
 use crate::config::DdpgConfig;
-use crate::critic::Critic;
+use crate::ddpg::Ddpg;
 use crate::error::DdpgError;
+use crate::fused_adam::{OptimizerSlot, adam};
+use crate::networks::Actor;
 use crate::noise::OuNoiseState;
 use crate::replay::ReplayBuffer;
 use crate::rng::RngState;
 
-/// Format version written at the start of every checkpoint.
-/// Version 2 added `DdpgConfig::{critic_action, output_init}`.
-const VERSION: u32 = 2;
+/// The first bytes of every checkpoint.
+const MAGIC: &[u8; 8] = b"DDPGCKPT";
 
-/// An in-memory copy of everything an update changes (burn tensors are immutable
-/// values, so cloning the modules and optimizers is a snapshot).
-#[derive(Debug, Clone)]
-pub(crate) struct Snapshot<A: Actor> {
-    actor: A,
-    critic: Critic,
-    target_actor: A,
-    target_critic: Critic,
-    actor_optim: OptimizerSlot,
-    critic_optim: OptimizerSlot,
-    updates: u64,
-}
+/// Format version written in the header. Version 2 added
+/// `DdpgConfig::{critic_action, output_init}`; version 3 added the header's length and
+/// checksum (earlier files have no header and are refused as "not a checkpoint").
+const VERSION: u32 = 3;
 
-impl<A: Actor> Snapshot<A> {
-    /// Swap in a new actor, its target and a fresh actor optimizer (see
-    /// [`Ddpg::replace_actor`]); the critic side stays as it was.
-    pub(crate) fn set_actor(&mut self, actor: A, target_actor: A, actor_optim: OptimizerSlot) {
-        self.actor = actor;
-        self.target_actor = target_actor;
-        self.actor_optim = actor_optim;
-    }
-}
+/// Magic, version, payload length and payload CRC-32.
+const HEADER_LEN: usize = 8 + 4 + 8 + 4;
 
 /// What a checkpoint file holds.
 #[derive(Serialize, Deserialize)]
 struct AgentFile {
-    version: u32,
     config: DdpgConfig,
     obs_dim: usize,
     act_dim: usize,
@@ -72,39 +60,6 @@ struct AgentFile {
 }
 
 impl<A: Actor> Ddpg<A> {
-    /// Remember the current networks and optimizers as the last good state, if all
-    /// parameters are finite.
-    pub fn checkpoint_if_finite(&mut self) -> Result<(), DdpgError> {
-        self.check_parameters()?;
-        self.last_good = Some(Snapshot {
-            actor: self.actor.clone(),
-            critic: self.critic.clone(),
-            target_actor: self.target_actor.clone(),
-            target_critic: self.target_critic.clone(),
-            actor_optim: self.actor_optim.clone(),
-            critic_optim: self.critic_optim.clone(),
-            updates: self.updates,
-        });
-        Ok(())
-    }
-
-    /// Restore the last good networks and optimizer states; returns the update count
-    /// they were taken at. The replay buffer, noise and minibatch RNG carry on, so the
-    /// retried updates see different minibatches.
-    pub fn rollback(&mut self) -> Result<u64, DdpgError> {
-        let snap = self.last_good.clone().ok_or(DdpgError::NoCheckpoint {
-            checkpoint_every: self.config.checkpoint_every,
-        })?;
-        self.actor = snap.actor;
-        self.critic = snap.critic;
-        self.target_actor = snap.target_actor;
-        self.target_critic = snap.target_critic;
-        self.actor_optim = snap.actor_optim;
-        self.critic_optim = snap.critic_optim;
-        self.updates = snap.updates;
-        Ok(snap.updates)
-    }
-
     /// Write the whole agent to `path` atomically; the replay buffer only if `with_buffer`.
     pub fn save(&self, path: impl AsRef<Path>, with_buffer: bool) -> Result<(), DdpgError> {
         let path = path.as_ref();
@@ -119,7 +74,6 @@ impl<A: Actor> Ddpg<A> {
             Ok(o.into_bytes().map_err(|e| format(what, e))?.to_vec())
         };
         let file = AgentFile {
-            version: VERSION,
             config: self.config.clone(),
             obs_dim: self.actor.obs_dim(),
             act_dim: self.actor.act_dim(),
@@ -135,11 +89,14 @@ impl<A: Actor> Ddpg<A> {
             critic_optim: optim(&self.critic_optim.0, "critic optimizer")?,
             buffer: with_buffer.then(|| self.buffer.clone()),
         };
-        let bytes = postcard::to_stdvec(&file).map_err(|e| DdpgError::Format {
+        let payload = postcard::to_stdvec(&file).map_err(|e| DdpgError::Format {
             path: path.to_path_buf(),
             detail: format!("encoding the agent: {e}"),
         })?;
-        write_atomically(path, &bytes)
+        write_atomically(path, &frame(&payload)).map_err(|source| DdpgError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
     }
 
     /// Replace this agent's state with the one saved at `path`.
@@ -157,14 +114,9 @@ impl<A: Actor> Ddpg<A> {
             path: path.to_path_buf(),
             detail,
         };
+        let payload = unframe(path, &bytes)?;
         let file: AgentFile =
-            postcard::from_bytes(&bytes).map_err(|e| bad(format!("decoding the agent: {e}")))?;
-        if file.version != VERSION {
-            return Err(bad(format!(
-                "version {} (this build reads {VERSION})",
-                file.version
-            )));
-        }
+            postcard::from_bytes(payload).map_err(|e| bad(format!("decoding the agent: {e}")))?;
         let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
         if (file.obs_dim, file.act_dim) != (obs, act) {
             return Err(DdpgError::Shape {
@@ -217,115 +169,91 @@ impl<A: Actor> Ddpg<A> {
     }
 }
 
-/// Write `bytes` to `<path>.tmp`, flush it to disk, then rename it over `path`.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), DdpgError> {
-    let mut tmp = PathBuf::from(path);
-    tmp.as_mut_os_string().push(".tmp");
-    let io = |source| DdpgError::Io {
-        path: path.to_path_buf(),
-        source,
+/// The header followed by `payload`.
+fn frame(payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&VERSION.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+    out.extend_from_slice(payload);
+    out
+}
+
+/// The payload of a file made by [`frame`], after checking magic, version, length and
+/// checksum, in that order.
+fn unframe<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a [u8], DdpgError> {
+    let path_buf = || path.to_path_buf();
+    let magic_len = bytes.len().min(MAGIC.len());
+    if bytes[..magic_len] != MAGIC[..magic_len] {
+        return Err(DdpgError::NotACheckpoint { path: path_buf() });
+    }
+    if bytes.len() < HEADER_LEN {
+        return Err(DdpgError::Truncated {
+            path: path_buf(),
+            expected: HEADER_LEN as u64,
+            found: bytes.len() as u64,
+        });
+    }
+    let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
+    let version = word(8);
+    if version != VERSION {
+        return Err(DdpgError::Version {
+            path: path_buf(),
+            found: version,
+            expected: VERSION,
+        });
+    }
+    let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+    let payload = &bytes[HEADER_LEN..];
+    if payload.len() as u64 != len {
+        return Err(DdpgError::Truncated {
+            path: path_buf(),
+            expected: HEADER_LEN as u64 + len,
+            found: bytes.len() as u64,
+        });
+    }
+    let (stored, computed) = (word(20), crc32fast::hash(payload));
+    if stored != computed {
+        return Err(DdpgError::Checksum {
+            path: path_buf(),
+            stored,
+            computed,
+        });
+    }
+    Ok(payload)
+}
+
+/// Writes `bytes` to a fresh temporary file beside `path`, flushes it, renames it over
+/// `path` and flushes the directory. On any error the temporary file is removed (tempfile
+/// deletes it when dropped) and `path` is untouched.
+fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
     };
-    let mut f = fs::File::create(&tmp).map_err(io)?;
-    f.write_all(bytes).map_err(io)?;
-    f.sync_all().map_err(io)?;
-    drop(f);
-    fs::rename(&tmp, path).map_err(io)
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".ddpg-checkpoint-")
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    // The rename is durable only once the directory entry is on disk.
+    #[cfg(unix)]
+    fs::File::open(dir)?.sync_all()?;
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::replay::Transition;
-    use burn::module::{ModuleMapper, Param};
-    use burn::tensor::{Device, Tensor};
-
-    struct Poison;
-    impl ModuleMapper for Poison {
-        fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
-            p.map(|t| t.mul_scalar(f32::NAN))
-        }
-    }
-
-    fn filled_agent() -> Ddpg<crate::MlpActor> {
-        let config = DdpgConfig {
-            hidden: [8, 8],
-            batch_size: 4,
-            learning_starts: 4,
-            ..DdpgConfig::thesis()
-        };
-        let mut agent = Ddpg::mlp(2, 1, config, &Device::flex());
-        for k in 0..8 {
-            let x = k as f32 / 8.0;
-            agent
-                .observe(&Transition {
-                    obs: &[x, -x],
-                    action: &[x],
-                    reward: x,
-                    next_obs: &[-x, x],
-                    terminated: false,
-                })
-                .unwrap();
-        }
-        agent
-    }
 
     #[test]
-    fn non_finite_critic_is_reported_and_rolled_back() {
-        let mut agent = filled_agent();
-        assert!(agent.update().unwrap().is_some());
-        agent.checkpoint_if_finite().unwrap();
-        let good = agent.updates();
-
-        agent.critic = agent.critic.clone().map(&mut Poison);
-        assert!(agent.check_parameters().is_err());
-        match agent.update() {
-            Err(DdpgError::Diverged(d)) => {
-                assert_eq!(d.what, "critic loss");
-                assert!(d.value.is_nan());
-            }
-            other => panic!("expected a divergence, got {other:?}"),
-        }
-        assert_eq!(agent.rollback().unwrap(), good);
-        agent.check_parameters().unwrap();
-        assert!(
-            agent.update().unwrap().is_some(),
-            "training goes on after rollback"
-        );
-    }
-
-    #[test]
-    fn rollback_without_checkpoint_is_an_error() {
-        let mut agent = filled_agent();
-        assert!(matches!(
-            agent.rollback(),
-            Err(DdpgError::NoCheckpoint { .. })
-        ));
-    }
-
-    #[test]
-    fn observe_rejects_non_finite_and_misshapen_input() {
-        let mut agent = filled_agent();
-        let t = Transition {
-            obs: &[0.0, f32::NAN],
-            action: &[0.0],
-            reward: 0.0,
-            next_obs: &[0.0, 0.0],
-            terminated: false,
-        };
-        let err = agent.observe(&t).unwrap_err().to_string();
-        assert!(
-            err.contains("observation") && err.contains("component 1"),
-            "{err}"
-        );
-        let t = Transition {
-            action: &[0.0, 1.0],
-            obs: &[0.0, 0.0],
-            ..t
-        };
-        let err = agent.observe(&t).unwrap_err().to_string();
-        assert!(
-            err.contains("action") && err.contains("expected 1"),
-            "{err}"
-        );
+    fn a_frame_unframes_to_its_payload() {
+        let path = Path::new("agent.ddpg");
+        let framed = frame(b"payload");
+        assert_eq!(framed.len(), HEADER_LEN + 7);
+        assert_eq!(unframe(path, &framed).unwrap(), b"payload");
     }
 }

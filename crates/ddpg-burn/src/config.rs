@@ -2,41 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::networks::{CriticAction, OutputInit};
+
 /// Batch size stated in the thesis text (§3.4); Appendix B's code uses 32.
 pub const THESIS_TEXT_BATCH_SIZE: usize = 64;
-
-/// Where the critic takes the action. The thesis does not say; the default is
-/// stable-baselines3's, which learned Pendulum faster here (docs/ddpg.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum CriticAction {
-    /// Concatenated with the first hidden layer's state features (Lillicrap et al. 2015,
-    /// §7: "actions were not included until the 2nd hidden layer of Q").
-    SecondLayer,
-    /// Concatenated with the observation at the input (stable-baselines3, TD3).
-    #[default]
-    Input,
-}
-
-/// How the output layers of actor and critic are initialised. The thesis does not say; the
-/// default is stable-baselines3's (PyTorch's), which learned Pendulum faster here.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum OutputInit {
-    /// U(±3·10⁻³) (Lillicrap et al. 2015, §7), so initial actions and Q values are near zero.
-    Paper,
-    /// U(±1/√fan_in), PyTorch's default, as every other layer (stable-baselines3).
-    #[default]
-    FanIn,
-}
-
-impl OutputInit {
-    /// The uniform bound for an output layer with `d_in` inputs.
-    pub fn bound(self, d_in: usize) -> f32 {
-        match self {
-            OutputInit::Paper => crate::layer::OUTPUT_BOUND,
-            OutputInit::FanIn => crate::layer::fan_in_bound(d_in),
-        }
-    }
-}
 
 /// Every DDPG hyperparameter in one place (CleanRL style).
 ///

@@ -1,20 +1,35 @@
-//! The DDPG agent: acting, storing transitions and one update, top to bottom.
+//! The DDPG algorithm (Lillicrap et al. 2015, Algorithm 1), in the order a reader follows
+//! one update, as CleanRL's `ddpg_continuous_action.py` reads:
+//!
+//! 1. act: `a = clip(μ(s) + N)` with Ornstein–Uhlenbeck noise N ([`Ddpg::act`]);
+//! 2. store `(s, a, r, s', done)` in the replay buffer ([`Ddpg::observe`]);
+//! 3. [`Ddpg::update`] on a minibatch:
+//!    * critic target `y = r + γ(1 − done)·Q'(s', μ'(s'))`,
+//!    * critic loss `mean (Q(s, a) − y)²`, one Adam step on Q,
+//!    * actor loss `−mean Q(s, μ(s))` through the updated critic, one Adam step on μ,
+//!    * soft update of both targets `θ' ← τθ + (1 − τ)θ'` ([`soft_update`], below);
+//! 4. guard: a non-finite loss stops the update before it reaches the networks, and
+//!    [`Ddpg::rollback`] restores the last good copy ([`crate::rollback`]).
+//!
+//! Every hyperparameter is a field of [`DdpgConfig`]. The networks are in `networks.rs`,
+//! the noise, buffer and optimizer in their own files; saving to disk is `checkpoint.rs`.
 
-use burn::module::Module;
-use burn::optim::{GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Tensor, TensorData};
+use std::collections::HashMap;
+
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
+use burn::optim::GradientsParams;
+use burn::tensor::{DType, Device, Tensor, TensorData};
 use rand_chacha::ChaCha8Rng;
 
-use crate::actor::{Actor, MlpActor};
 use crate::config::DdpgConfig;
-use crate::critic::Critic;
 use crate::error::{DdpgError, Divergence};
-use crate::finite::first_non_finite;
-use crate::fused_adam::FusedAdam;
+use crate::fused_adam::{OptimizerSlot, adam};
+use crate::host::{f32_buffer, f32s, f32s_mut};
+use crate::networks::{Actor, Critic, MlpActor};
 use crate::noise::OuNoise;
 use crate::replay::{Batch, ReplayBuffer, Transition};
 use crate::rng::{seeded, stream};
-use crate::soft_update::{detached_copy, soft_update};
+use crate::rollback::{Snapshot, first_non_finite};
 
 /// Losses of one update, read back from the device.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,23 +60,7 @@ pub struct Ddpg<A: Actor> {
     pub(crate) batch: Batch,
     pub(crate) env_steps: u64,
     pub(crate) updates: u64,
-    pub(crate) last_good: Option<crate::checkpoint::Snapshot<A>>,
-}
-
-/// burn's `ModuleOptimizer` is not `Debug`; this wrapper is.
-#[derive(Clone)]
-pub(crate) struct OptimizerSlot(pub(crate) ModuleOptimizer);
-
-impl std::fmt::Debug for OptimizerSlot {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("ModuleOptimizer(Adam)")
-    }
-}
-
-/// Adam as PyTorch and stable-baselines3 configure it (ε = 1e-8; burn's default is 1e-5),
-/// fused: burn's arithmetic in one pass per parameter.
-pub(crate) fn adam() -> ModuleOptimizer {
-    FusedAdam::new(0.9, 0.999, 1e-8).init()
+    pub(crate) last_good: Option<Snapshot<A>>,
 }
 
 impl Ddpg<MlpActor> {
@@ -286,6 +285,39 @@ impl<A: Actor> Ddpg<A> {
         }))
     }
 
+    /// Remember the current networks and optimizers as the last good state, if all
+    /// parameters are finite.
+    pub fn checkpoint_if_finite(&mut self) -> Result<(), DdpgError> {
+        self.check_parameters()?;
+        self.last_good = Some(Snapshot {
+            actor: self.actor.clone(),
+            critic: self.critic.clone(),
+            target_actor: self.target_actor.clone(),
+            target_critic: self.target_critic.clone(),
+            actor_optim: self.actor_optim.clone(),
+            critic_optim: self.critic_optim.clone(),
+            updates: self.updates,
+        });
+        Ok(())
+    }
+
+    /// Restore the last good networks and optimizer states; returns the update count
+    /// they were taken at. The replay buffer, noise and minibatch RNG carry on, so the
+    /// retried updates see different minibatches.
+    pub fn rollback(&mut self) -> Result<u64, DdpgError> {
+        let snap = self.last_good.clone().ok_or(DdpgError::NoCheckpoint {
+            checkpoint_every: self.config.checkpoint_every,
+        })?;
+        self.actor = snap.actor;
+        self.critic = snap.critic;
+        self.target_actor = snap.target_actor;
+        self.target_critic = snap.target_critic;
+        self.actor_optim = snap.actor_optim;
+        self.critic_optim = snap.critic_optim;
+        self.updates = snap.updates;
+        Ok(snap.updates)
+    }
+
     /// Install `actor` as the new online actor, keeping everything the critic has learnt.
     ///
     /// Iterative ERL hands DDPG a new topology each round; throwing away the critic and the
@@ -373,6 +405,78 @@ fn in_place<M>(module: &mut M, step: impl FnOnce(M) -> M) {
     replace_with::replace_with_or_abort(module, step);
 }
 
+// Polyak averaging of target networks, `θ' ← τθ + (1 − τ)θ'`.
+//
+// burn 0.22 has no helper for this. A target made by cloning the online module keeps the
+// online [`ParamId`]s, so a visitor collects the online tensors by id and a mapper blends
+// each target tensor with its namesake. Any module works, whatever its layers. The blend
+// is one loop over host memory per parameter (three tensor operations each cost a pass and
+// an allocation), with the arithmetic of `θ' + τ(θ − θ')` in that order.
+
+/// Blend `target` towards `online` by `tau`; parameters without an online twin are kept.
+///
+/// `target` lives on the non-autodiff device; `online` may be on the autodiff one.
+pub(crate) fn soft_update<M: Module>(target: M, online: &M, tau: f32) -> M {
+    let mut collect = Collect::default();
+    online.visit(&mut collect);
+    target.map(&mut Blend {
+        online: collect.tensors,
+        tau,
+    })
+}
+
+/// A copy of `online` without autodiff, keeping its parameter ids (a fresh target network).
+pub(crate) fn detached_copy<M: Module>(online: &M) -> M {
+    online.valid()
+}
+
+#[derive(Default)]
+struct Collect {
+    tensors: HashMap<ParamId, TensorData>,
+}
+
+impl ModuleVisitor for Collect {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let data = param.val().without_autodiff().into_data();
+        let data = if data.dtype() == DType::F32 {
+            f32_buffer(data)
+        } else {
+            data
+        };
+        self.tensors.insert(param.id, data);
+    }
+}
+
+struct Blend {
+    online: HashMap<ParamId, TensorData>,
+    tau: f32,
+}
+
+impl ModuleMapper for Blend {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        let Some(online) = self.online.remove(&param.id) else {
+            return param;
+        };
+        let tau = self.tau;
+        param.map(|target| {
+            let device = target.device();
+            if target.dtype() != DType::F32 || online.dtype() != DType::F32 {
+                // Not f32: the same blend as tensor operations.
+                let online = Tensor::<D>::from_data(online.convert_dtype(target.dtype()), &device);
+                return target.clone() + (online.reshape(target.shape()) - target).mul_scalar(tau);
+            }
+            // Moved, not cloned: an unshared buffer is blended where it lies.
+            let mut blended = f32_buffer(target.into_data());
+            let (t, o) = (f32s_mut(&mut blended), f32s(&online));
+            assert_eq!(t.len(), o.len(), "target and online parameter sizes differ");
+            for (t, &o) in t.iter_mut().zip(o) {
+                *t += (o - *t) * tau;
+            }
+            Tensor::from_data(blended, &device)
+        })
+    }
+}
+
 fn check_input(what: &'static str, values: &[f32], width: usize) -> Result<(), DdpgError> {
     if values.len() != width {
         return Err(DdpgError::BadInput {
@@ -393,9 +497,7 @@ fn check_input(what: &'static str, values: &[f32], width: usize) -> Result<(), D
 mod tests {
     use super::*;
     use crate::frozen::FrozenActor;
-    use burn::module::{ModuleMapper, Param};
-
-    use crate::finite::parameter_values as flat;
+    use crate::rollback::parameter_values as flat;
 
     fn trained_agent() -> Ddpg<MlpActor> {
         let config = DdpgConfig {
@@ -487,12 +589,6 @@ mod tests {
         );
         assert!(err.to_string().contains("obs_dim 3"), "{err}");
 
-        struct Poison;
-        impl ModuleMapper for Poison {
-            fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
-                p.map(|t| t.mul_scalar(f32::NAN))
-            }
-        }
         let nan = MlpActor::new(2, [8, 8], 1, &mut seeded(9, 0), &Device::flex()).map(&mut Poison);
         let err = agent.replace_actor(nan).unwrap_err().to_string();
         assert!(
@@ -503,6 +599,121 @@ mod tests {
             flat(agent.actor()),
             before,
             "a refused actor changes nothing"
+        );
+    }
+
+    #[test]
+    fn blends_every_parameter_by_tau() {
+        let device = Device::flex();
+        let online = MlpActor::new(3, [4, 5], 2, &mut seeded(1, 0), &device);
+        let target = detached_copy(&online);
+        // Different weights with the same ids: θ = 2θ' + 1.
+        struct Affine;
+        impl ModuleMapper for Affine {
+            fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
+                p.map(|t| t.mul_scalar(2.0).add_scalar(1.0))
+            }
+        }
+        let other = online.clone().map(&mut Affine);
+        let (before, theta) = (flat(&target), flat(&other));
+        let blended = soft_update(target, &other, 0.25);
+        let after = flat(&blended);
+        assert_eq!(after.len(), before.len());
+        for ((a, b), o) in after.iter().zip(&before).zip(&theta) {
+            // Exactly the tensor formula θ' + τ(θ − θ') in f32.
+            assert_eq!(a.to_bits(), (b + (o - b) * 0.25).to_bits());
+            assert!((a - (0.25 * o + 0.75 * b)).abs() < 1e-6);
+        }
+        assert_eq!(blended.act_dim(), 2);
+    }
+
+    struct Poison;
+    impl ModuleMapper for Poison {
+        fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
+            p.map(|t| t.mul_scalar(f32::NAN))
+        }
+    }
+
+    fn filled_agent() -> Ddpg<MlpActor> {
+        let config = DdpgConfig {
+            hidden: [8, 8],
+            batch_size: 4,
+            learning_starts: 4,
+            ..DdpgConfig::thesis()
+        };
+        let mut agent = Ddpg::mlp(2, 1, config, &Device::flex());
+        for k in 0..8 {
+            let x = k as f32 / 8.0;
+            agent
+                .observe(&Transition {
+                    obs: &[x, -x],
+                    action: &[x],
+                    reward: x,
+                    next_obs: &[-x, x],
+                    terminated: false,
+                })
+                .unwrap();
+        }
+        agent
+    }
+
+    #[test]
+    fn non_finite_critic_is_reported_and_rolled_back() {
+        let mut agent = filled_agent();
+        assert!(agent.update().unwrap().is_some());
+        agent.checkpoint_if_finite().unwrap();
+        let good = agent.updates();
+
+        agent.critic = agent.critic.clone().map(&mut Poison);
+        assert!(agent.check_parameters().is_err());
+        match agent.update() {
+            Err(DdpgError::Diverged(d)) => {
+                assert_eq!(d.what, "critic loss");
+                assert!(d.value.is_nan());
+            }
+            other => panic!("expected a divergence, got {other:?}"),
+        }
+        assert_eq!(agent.rollback().unwrap(), good);
+        agent.check_parameters().unwrap();
+        assert!(
+            agent.update().unwrap().is_some(),
+            "training goes on after rollback"
+        );
+    }
+
+    #[test]
+    fn rollback_without_checkpoint_is_an_error() {
+        let mut agent = filled_agent();
+        assert!(matches!(
+            agent.rollback(),
+            Err(DdpgError::NoCheckpoint { .. })
+        ));
+    }
+
+    #[test]
+    fn observe_rejects_non_finite_and_misshapen_input() {
+        let mut agent = filled_agent();
+        let t = Transition {
+            obs: &[0.0, f32::NAN],
+            action: &[0.0],
+            reward: 0.0,
+            next_obs: &[0.0, 0.0],
+            terminated: false,
+        };
+        let err = agent.observe(&t).unwrap_err().to_string();
+        assert!(
+            err.contains("observation") && err.contains("component 1"),
+            "{err}"
+        );
+        let t = Transition {
+            action: &[0.0, 1.0],
+            obs: &[0.0, 0.0],
+            ..t
+        };
+        let err = agent.observe(&t).unwrap_err().to_string();
+        assert!(
+            err.contains("action") && err.contains("expected 1"),
+            "{err}"
         );
     }
 }

@@ -68,6 +68,49 @@ pub enum DdpgError {
         /// What part could not be decoded.
         detail: String,
     },
+    /// A file that is not a ddpg-burn checkpoint (or one written before format 3).
+    #[error(
+        "checkpoint {path}: not a ddpg-burn checkpoint (it does not start with `DDPGCKPT`; \
+         files written before format 3 have no header)"
+    )]
+    NotACheckpoint {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A checkpoint of another format version.
+    #[error("checkpoint {path}: format version {found}; this build reads version {expected}")]
+    Version {
+        /// The file.
+        path: PathBuf,
+        /// Version in the file.
+        found: u32,
+        /// Version this build writes and reads.
+        expected: u32,
+    },
+    /// A checkpoint shorter (or longer) than its header says: cut off while copied or
+    /// written, or damaged.
+    #[error("checkpoint {path}: truncated or damaged: {found} bytes, its header says {expected}")]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// Length the header promises (or the header's own length).
+        expected: u64,
+        /// Length of the file.
+        found: u64,
+    },
+    /// A checkpoint whose contents do not match its checksum: damaged on disk or in transit.
+    #[error(
+        "checkpoint {path}: damaged: CRC-32 of the contents is {computed:08x}, the header \
+         says {stored:08x}"
+    )]
+    Checksum {
+        /// The file.
+        path: PathBuf,
+        /// CRC-32 written in the header.
+        stored: u32,
+        /// CRC-32 of the contents as read.
+        computed: u32,
+    },
     /// A checkpoint was written for networks of another shape.
     #[error(
         "checkpoint {path} is for obs_dim {file_obs}, act_dim {file_act}; this agent has {obs}, {act}"

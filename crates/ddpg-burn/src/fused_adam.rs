@@ -16,6 +16,22 @@ use burn::tensor::{DType, Device, Tensor, TensorData};
 
 use crate::host::{f32_buffer, f32s, f32s_mut};
 
+/// Adam as PyTorch and stable-baselines3 configure it (ε = 1e-8; burn's default is 1e-5),
+/// fused: the agent's optimizer for both networks.
+pub(crate) fn adam() -> ModuleOptimizer {
+    FusedAdam::new(0.9, 0.999, 1e-8).init()
+}
+
+/// burn's `ModuleOptimizer` is not `Debug`; this wrapper is.
+#[derive(Clone)]
+pub(crate) struct OptimizerSlot(pub(crate) ModuleOptimizer);
+
+impl std::fmt::Debug for OptimizerSlot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ModuleOptimizer(Adam)")
+    }
+}
+
 /// Adam (Kingma & Ba 2015, burn's formulation, no AMSGrad or weight decay) fused per
 /// parameter.
 #[derive(Clone)]

@@ -15,40 +15,51 @@
 //! ```
 #![warn(missing_docs)]
 
-mod actor;
-mod agent;
+/// Which burn CPU backend to compute on.
 mod backend;
+/// Saving and loading an agent: the checksummed file format.
 mod checkpoint;
+/// Every hyperparameter, with the paper's and the thesis's names.
 mod config;
-mod critic;
-mod env;
+/// The algorithm: acting, storing, one update top to bottom, the divergence guard.
+mod ddpg;
+/// Typed errors.
 mod error;
-mod finite;
+/// The actor without burn, for fast inference.
 mod frozen;
+/// Adam fused into one pass per parameter.
 mod fused_adam;
+/// Host `f32` buffers of tensors.
 mod host;
-mod layer;
+/// The actor (trait and standard MLP) and the critic, seeded.
+mod networks;
+/// Ornstein–Uhlenbeck exploration noise with a decaying scale.
 mod noise;
-pub mod pendulum;
+/// Pendulum-v1, a ready-made test task.
+mod pendulum;
+/// The replay buffer.
 mod replay;
+/// Seeded generators and their exact positions.
 mod rng;
-mod soft_update;
+/// The last good copy of the networks, for rollback.
+mod rollback;
+/// The environment interface, the training loop and evaluation.
 mod train;
 
-pub use actor::{Actor, MlpActor};
-pub use agent::{Ddpg, Losses};
 pub use backend::Backend;
-pub use config::{CriticAction, DdpgConfig, OutputInit, THESIS_TEXT_BATCH_SIZE};
-pub use critic::Critic;
-pub use env::{ContinuousEnv, Step};
+pub use config::{DdpgConfig, THESIS_TEXT_BATCH_SIZE};
+pub use ddpg::{Ddpg, Losses};
 pub use error::{DdpgError, Divergence};
-pub use finite::first_non_finite;
 pub use frozen::{Activation, FrozenActor, FrozenError, FrozenMlp};
 pub use fused_adam::FusedAdam;
-pub use layer::seeded_linear;
+pub use networks::{Actor, Critic, CriticAction, MlpActor, OutputInit};
 pub use noise::{OuNoise, OuNoiseState};
 pub use pendulum::Pendulum;
 pub use replay::{Batch, ReplayBuffer, Transition};
 pub use rng::{RngState, seeded};
-pub use soft_update::soft_update;
-pub use train::{Episode, TrainError, TrainLog, episode_seed, evaluate, train};
+pub use train::{ContinuousEnv, Episode, Step, TrainError, TrainLog, evaluate, train};
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -1,12 +1,40 @@
-//! The plain training loop over a [`ContinuousEnv`], and deterministic evaluation.
+//! The environment interface, the plain training loop over it, and deterministic
+//! evaluation.
 
 use thiserror::Error;
 
-use crate::actor::Actor;
-use crate::agent::{Ddpg, Losses};
-use crate::env::ContinuousEnv;
+use crate::ddpg::{Ddpg, Losses};
 use crate::error::{DdpgError, Divergence};
+use crate::networks::Actor;
 use crate::replay::Transition;
+
+/// The outcome of one environment step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// Observation after the step.
+    pub obs: Vec<f32>,
+    /// Reward for the step.
+    pub reward: f32,
+    /// The episode ended in a terminal state: nothing follows, no bootstrap.
+    pub terminated: bool,
+    /// The episode was cut short (time limit, ...): the next state still has a value.
+    pub truncated: bool,
+}
+
+/// A continuous-control environment with actions in [−1, 1] (Gymnasium-style).
+pub trait ContinuousEnv {
+    /// What can go wrong talking to the environment (`Infallible` for simulations).
+    type Error: std::error::Error + Send + Sync + 'static;
+
+    /// Observation width.
+    fn obs_dim(&self) -> usize;
+    /// Action width.
+    fn act_dim(&self) -> usize;
+    /// Start an episode, seeding the environment's own randomness; returns the first observation.
+    fn reset(&mut self, seed: u64) -> Result<Vec<f32>, Self::Error>;
+    /// Apply `action` (each component in [−1, 1]) for one step.
+    fn step(&mut self, action: &[f32]) -> Result<Step, Self::Error>;
+}
 
 /// One finished (terminated or truncated) training episode.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,7 +71,7 @@ pub enum TrainError<E: std::error::Error + 'static> {
 
 /// Seed of the episode starting after `env_steps` steps, so that a resumed run resets
 /// its environment exactly as an uninterrupted one.
-pub fn episode_seed(seed: u64, env_steps: u64) -> u64 {
+fn episode_seed(seed: u64, env_steps: u64) -> u64 {
     // SplitMix64 finaliser: nearby inputs give unrelated seeds.
     let mut z = seed ^ env_steps.wrapping_mul(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -136,4 +164,25 @@ pub fn evaluate<E: ContinuousEnv>(
         returns.push(ret);
     }
     Ok(returns)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn episode_seeds_are_pinned() {
+        // The stream resumed runs rely on: changing it changes every run.
+        assert_eq!(episode_seed(0, 0), 0);
+        let got = [episode_seed(1, 0), episode_seed(1, 1), episode_seed(7, 200)];
+        assert_eq!(
+            got,
+            [
+                0x5692_161d_100b_05e5,
+                0xe4d9_7177_1b65_2c20,
+                0x9620_fdc5_2938_a82a
+            ],
+            "{got:x?}"
+        );
+    }
 }

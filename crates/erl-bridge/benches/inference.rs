@@ -4,12 +4,15 @@
 //!
 //! `cargo bench -p erl-bridge --bench inference`
 
+#[path = "../examples/thesis_genome/mod.rs"]
+mod thesis_genome;
+use thesis_genome::thesis_shaped_genome;
+
 use std::hint::black_box;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{Criterion, criterion_group, criterion_main};
 use ddpg_burn::{Actor, FrozenActor, MlpActor, seeded};
-use erl_bridge::example::thesis_shaped_genome;
 use erl_bridge::{ConvertOptions, GenomeActor};
 use neat_core::{Config, FeedForwardNetwork};
 

@@ -3,12 +3,14 @@
 //!
 //! `cargo run -p erl-bridge --example inference_table`
 
+mod thesis_genome;
+use thesis_genome::thesis_shaped_genome;
+
 use std::hint::black_box;
 use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use ddpg_burn::{Actor, FrozenActor, MlpActor, seeded};
-use erl_bridge::example::thesis_shaped_genome;
 use erl_bridge::{ConvertOptions, GenomeActor};
 use neat_core::{Config, FeedForwardNetwork};
 
@@ -34,7 +36,18 @@ fn median_ns(mut f: impl FnMut()) -> f64 {
     samples[samples.len() / 2]
 }
 
+const USAGE: &str = "\
+Batch-1 inference latency table (median of 31 runs of 2000 calls each): the converted
+thesis-sized genome as a burn GenomeActor, its frozen twin and neat-core's network,
+against ddpg-burn's MlpActor and FrozenMlp.
+
+usage: cargo run -p erl-bridge --release --example inference_table";
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     let obs: Vec<f32> = (0..OBS).map(|i| (i as f32 * 0.37).sin()).collect();
     let obs64: Vec<f64> = obs.iter().map(|&x| f64::from(x)).collect();
     let device = Device::flex();

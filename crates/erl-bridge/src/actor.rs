@@ -12,9 +12,9 @@ use burn::module::{Module, Param};
 use burn::tensor::Tensor;
 use ddpg_burn::{Actor, FrozenActor};
 use neat_core::{Activation, Genome};
+use serde::{Deserialize, Serialize};
 
 use crate::activation::{apply_f32, apply_tensor};
-use crate::convert::AbsentConnections;
 use crate::layering::{Layering, ParameterCount};
 
 /// A contiguous range of columns sharing one activation.
@@ -90,6 +90,19 @@ impl MaskedDense {
             ),
         }
     }
+}
+
+/// Whether the weights of connections the genome does not have may train.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum AbsentConnections {
+    /// Absent connections are zero and stay zero: the topology is kept (default).
+    #[default]
+    Frozen,
+    /// Every weight into a genome node trains, starting from zero, except those whose
+    /// connection would close a cycle through the genome's other (disabled or pruned)
+    /// genes; a non-zero one comes back from [`GenomeActor::to_genome`] as an enabled
+    /// connection. Proxy links stay frozen.
+    Trainable,
 }
 
 /// What a [`GenomeActor`] was built from: enough to convert it back and to draw it.

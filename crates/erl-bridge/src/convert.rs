@@ -14,22 +14,9 @@ use neat_core::config::GenomeConfig;
 use neat_core::{Activation, Aggregation, ConnectionGene, ConnectionKey, Genome};
 use serde::{Deserialize, Serialize};
 
-use crate::actor::{GenomeActor, MaskedDense, Structure, host, runs};
+use crate::actor::{AbsentConnections, GenomeActor, MaskedDense, Structure, host, runs};
 use crate::error::ConvertError;
 use crate::layering::{Layering, Unit};
-
-/// Whether the weights of connections the genome does not have may train.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum AbsentConnections {
-    /// Absent connections are zero and stay zero: the topology is kept (default).
-    #[default]
-    Frozen,
-    /// Every weight into a genome node trains, starting from zero, except those whose
-    /// connection would close a cycle through the genome's other (disabled or pruned)
-    /// genes; a non-zero one comes back from [`GenomeActor::to_genome`] as an enabled
-    /// connection. Proxy links stay frozen.
-    Trainable,
-}
 
 /// How to convert a genome.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

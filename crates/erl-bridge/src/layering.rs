@@ -316,18 +316,6 @@ mod tests {
     }
 
     #[test]
-    fn the_0_92_orphan_rule_is_refused() {
-        let mut config = neat_core::Config::thesis_neat().genome;
-        let genome = crate::example::thesis_shaped_genome();
-        assert!(Layering::of_genome(&genome, &config).is_ok());
-        config.orphan_nodes = OrphanNodes::Skip;
-        assert!(matches!(
-            Layering::of_genome(&genome, &config),
-            Err(ConvertError::OrphanNodesSkip)
-        ));
-    }
-
-    #[test]
     fn cycles_are_refused() {
         let c = [(-1, 2), (2, 3), (3, 2), (3, 0)];
         assert!(matches!(

@@ -2,14 +2,14 @@
 //!
 //! ERL (thesis §2.2.4, §3.5): a NEAT genome becomes a DDPG actor and back.
 //!
-//! * [`layering`] places the nodes that feed an output in dense layers and adds the
+//! * [`Layering`] places the nodes that feed an output in dense layers and adds the
 //!   fewest proxies that carry skip connections through (pure graph code).
 //! * [`GenomeActor`] is the converted genome as a burn module: masked dense layers with
 //!   each node's bias, response and activation; it implements [`ddpg_burn::Actor`].
-//! * [`convert`] builds it from a genome ([`GenomeActor::from_genome`]) and writes a
-//!   trained one back ([`GenomeActor::to_genome`]).
-//! * [`rounding`] bounds how far the f32 actor can be from neat-core's f64 network.
-//! * [`dot`] describes the converted structure in words and as Graphviz DOT.
+//!   [`GenomeActor::from_genome`] builds it from a genome and [`GenomeActor::to_genome`]
+//!   writes a trained one back.
+//! * [`f32_error_bound`] bounds how far the f32 actor can be from neat-core's f64 network.
+//! * [`describe`] and [`to_dot`] give the converted structure in words and as Graphviz DOT.
 //! * [`schedule`] runs sequential ERL (the thesis) and iterative ERL over any
 //!   [`ddpg_burn::ContinuousEnv`].
 //!
@@ -35,27 +35,30 @@
 //! ```
 
 /// neat-python's activations on burn tensors and on f32.
-pub mod activation;
+mod activation;
 /// The burn module and its frozen twin.
-pub mod actor;
+mod actor;
 /// Genome → actor → genome.
-pub mod convert;
+mod convert;
 /// Words and Graphviz DOT for a converted structure.
-pub mod dot;
+mod dot;
 /// Errors.
-pub mod error;
-/// A genome shaped like the thesis's Figure 20.
-pub mod example;
+mod error;
 /// Layers and proxies (no burn).
-pub mod layering;
+mod layering;
 /// How far the f32 actor can be from neat-core's f64 network.
-pub mod rounding;
+mod rounding;
 /// The ERL schedules.
 pub mod schedule;
 
-pub use actor::{FrozenGenomeActor, GenomeActor, Structure};
-pub use convert::{AbsentConnections, ConvertOptions, clamp_to_config};
+pub use actor::{AbsentConnections, FrozenGenomeActor, GenomeActor, Structure};
+pub use convert::{ConvertOptions, clamp_to_config};
 pub use dot::{describe, to_dot};
 pub use error::ConvertError;
 pub use layering::{Layering, ParameterCount, Unit};
 pub use rounding::{Bounded, f32_error_bound};
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -1,6 +1,9 @@
 //! Property tests: a converted genome computes what neat-core's network computes, the
 //! layering keeps every dependency with the fewest proxies, and conversion round-trips.
 
+#[path = "../examples/thesis_genome/mod.rs"]
+mod thesis_genome;
+
 use std::collections::BTreeSet;
 
 use burn::module::{Module, ModuleMapper, Param};
@@ -19,7 +22,7 @@ use rand_chacha::ChaCha8Rng;
 
 /// The tolerance. Where f32 itself cannot promise it (a deep genome whose
 /// layers amplify rounding), the test allows the f32 forward error bound of that genome
-/// and observation instead ([`erl_bridge::rounding`]), and nothing more.
+/// and observation instead ([`erl_bridge::f32_error_bound`]), and nothing more.
 const TOL: f64 = 1e-5;
 
 /// The tolerance for each output of `genome` on `obs`: 1e-5, or the f32 bound if larger.
@@ -399,7 +402,7 @@ fn thesis_sized_genome_has_one_hidden_layer_of_five_with_two_proxies() {
 }
 
 fn erl_bridge_test_genome() -> Genome {
-    erl_bridge::example::thesis_shaped_genome()
+    thesis_genome::thesis_shaped_genome()
 }
 
 #[test]
@@ -512,4 +515,16 @@ fn cyclic_genome_is_refused() {
     )
     .unwrap_err();
     assert!(matches!(err, ConvertError::Cycle { .. }), "{err}");
+}
+
+#[test]
+fn the_0_92_orphan_rule_is_refused() {
+    let mut config = neat_core::Config::thesis_neat().genome;
+    let genome = thesis_genome::thesis_shaped_genome();
+    assert!(Layering::of_genome(&genome, &config).is_ok());
+    config.orphan_nodes = neat_core::OrphanNodes::Skip;
+    assert!(matches!(
+        Layering::of_genome(&genome, &config),
+        Err(ConvertError::OrphanNodesSkip)
+    ));
 }
