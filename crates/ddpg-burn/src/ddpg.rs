@@ -497,7 +497,7 @@ fn check_input(what: &'static str, values: &[f32], width: usize) -> Result<(), D
 mod tests {
     use super::*;
     use crate::frozen::FrozenActor;
-    use crate::rollback::parameter_values as flat;
+    use crate::host::parameter_values as flat;
 
     fn trained_agent() -> Ddpg<MlpActor> {
         let config = DdpgConfig {

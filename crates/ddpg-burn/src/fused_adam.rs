@@ -191,8 +191,8 @@ mod tests {
     use burn::module::Module;
     use burn::optim::GradientsParams;
 
-    use crate::actor::{Actor, MlpActor};
-    use crate::finite::parameter_values;
+    use crate::host::parameter_values;
+    use crate::networks::{Actor, MlpActor};
     use crate::rng::seeded;
 
     /// Parameters as bits: bit-for-bit comparisons.

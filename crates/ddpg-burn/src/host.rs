@@ -26,3 +26,22 @@ pub(crate) fn f32s_mut(data: &mut TensorData) -> &mut [f32] {
     data.as_mut_slice()
         .expect("an f32 buffer made by f32_buffer")
 }
+
+/// Every float parameter value of `module`, in visiting order (tests compare networks
+/// by it).
+#[cfg(test)]
+pub(crate) fn parameter_values<M: burn::module::Module>(module: &M) -> Vec<f32> {
+    use burn::module::{ModuleVisitor, Param};
+    use burn::tensor::Tensor;
+
+    struct All(Vec<f32>);
+    impl ModuleVisitor for All {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            let values = param.val().into_data().try_into_vec::<f32>();
+            self.0.extend(values.expect("f32 parameters"));
+        }
+    }
+    let mut all = All(Vec::new());
+    module.visit(&mut all);
+    all.0
+}

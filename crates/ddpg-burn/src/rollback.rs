@@ -57,19 +57,3 @@ impl ModuleVisitor for Scan {
         self.0 = values.into_iter().find(|v| !v.is_finite());
     }
 }
-
-/// Every float parameter value of `module`, in visiting order (tests compare networks
-/// by it).
-#[cfg(test)]
-pub(crate) fn parameter_values<M: Module>(module: &M) -> Vec<f32> {
-    struct All(Vec<f32>);
-    impl ModuleVisitor for All {
-        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-            let values = param.val().into_data().try_into_vec::<f32>();
-            self.0.extend(values.expect("f32 parameters"));
-        }
-    }
-    let mut all = All(Vec::new());
-    module.visit(&mut all);
-    all.0
-}
