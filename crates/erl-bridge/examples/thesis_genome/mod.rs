@@ -1,5 +1,5 @@
-//! A genome shaped like the thesis's Figure 20 evolved ERL genome, for docs, tests and
-//! benches: 12 inputs and 2 outputs, three hidden nodes (116, 65, 75) between ten of
+//! A genome shaped like the thesis's Figure 20 evolved ERL genome, shared by the examples,
+//! the benches and the tests (`#[path]`-included there; not part of the library's API): 12 inputs and 2 outputs, three hidden nodes (116, 65, 75) between ten of
 //! the inputs and the outputs, and inputs −1 and −2 wired straight to the outputs, so
 //! that conversion gives one hidden layer of 5 columns, 2 of them proxies (Figure 21).
 
