@@ -8,14 +8,21 @@
 //! race (or [`ServerHandle::shutdown`]) answers `***shutdown***`. Every
 //! datagram the server sends ends with a NUL byte, as the real server's do.
 //!
+//! Unlike scr_server, which reads an action from whoever sends one, a race
+//! listens only to the peer that identified: every other datagram is counted
+//! ([`PortCounts::foreign`]) and dropped, without a tick, an action or a restart.
+//! A client silent for [`ServerOptions::silence_limit`] loses its race
+//! (`***shutdown***`), and the port waits for the next identification, so one
+//! server serves client after client.
+//!
 //! Several clients get consecutive ports, one thread and one [`Simulation`]
 //! each. TORCS would put them in one race with each other as opponents; here
 //! they race alone, so `opponents` stays 200 and `racePos` 1.
 
 use std::io;
-use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
+use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use scr_proto::{Action, IdMatch, Identification, SensorFrame};
@@ -37,28 +44,38 @@ const POLL: Duration = Duration::from_millis(50);
 /// How the server runs.
 #[derive(Debug, Clone)]
 pub struct ServerOptions {
-    /// Number of clients, on ports `port`, `port + 1`, …
+    /// The local address to listen on: loopback by default; `0.0.0.0` (or a host's
+    /// own address) serves clients on other machines.
+    pub address: IpAddr,
+    /// Number of clients, on ports `port`, `port + 1`, … (at least 1).
     pub clients: usize,
     /// How long a tick waits for the action (scr_server's `UDP_TIMEOUT`, 10 ms;
     /// `-t` in µs); the last action is reused after it.
     pub timeout: Duration,
+    /// A client that sends nothing for this long loses its race: it gets
+    /// `***shutdown***` and the port waits for a new identification. `None`: races
+    /// never end for silence (scr_server's behaviour).
+    pub silence_limit: Option<Duration>,
     /// Pace ticks to the wall clock instead of stepping as soon as the action arrives.
     pub real_time: bool,
     /// The client id the datagram must start with (scr_server checks its first 3 characters).
     pub client_id: String,
-    /// The simulation each client gets (start, laps, rules).
+    /// The simulation each client gets (start, laps, rules). `laps` must not be `Some(0)`.
     pub sim: SimConfig,
     /// End each client's session after this many races (restarts count), `None` for no limit.
     pub max_races: Option<u32>,
-    /// Print what scr_server prints (waiting, timeouts, laps) to stderr.
+    /// Print what scr_server prints (waiting, timeouts, laps) and the datagrams
+    /// dropped from other addresses to stderr.
     pub verbose: bool,
 }
 
 impl Default for ServerOptions {
     fn default() -> Self {
         Self {
+            address: IpAddr::V4(Ipv4Addr::LOCALHOST),
             clients: 1,
             timeout: Duration::from_millis(10),
+            silence_limit: Some(Duration::from_secs(10)),
             real_time: false,
             client_id: scr_proto::DEFAULT_ID.to_owned(),
             sim: SimConfig::default(),
@@ -71,11 +88,21 @@ impl Default for ServerOptions {
 /// Why the server could not start or stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum ServerError {
+    /// An option is out of its meaningful range.
+    #[error("invalid server option {option} = {value}: {why}")]
+    Option {
+        /// The option's name (`clients`, `laps`, `port`).
+        option: &'static str,
+        /// The offending value, formatted.
+        value: String,
+        /// Why it is refused.
+        why: &'static str,
+    },
     /// A port could not be bound.
-    #[error("cannot bind UDP 127.0.0.1:{port}: {source}")]
+    #[error("cannot bind UDP {address}: {source}")]
     Bind {
-        /// The port.
-        port: u16,
+        /// The address and port.
+        address: SocketAddr,
         /// The OS error.
         source: io::Error,
     },
@@ -98,28 +125,78 @@ pub enum ServerError {
 /// What one port's session saw.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SessionReport {
+    /// The counts at the end of the session.
+    pub counts: PortCounts,
+    /// Lap times of every race, in order.
+    pub lap_times: Vec<f64>,
+}
+
+/// The counts of one port so far ([`ServerHandle::counts`] while it runs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PortCounts {
     /// The port.
     pub port: u16,
     /// Races started (one per identification).
-    pub races: u32,
+    pub races: u64,
     /// Ticks simulated.
     pub ticks: u64,
     /// Ticks with no answer in time (the last action was reused).
     pub timeouts: u64,
     /// Datagrams ignored while waiting for an identification.
     pub ignored: u64,
-    /// Lap times of every race, in order.
-    pub lap_times: Vec<f64>,
+    /// Datagrams from an address other than the racing client's, dropped.
+    pub foreign: u64,
+    /// Races ended because the client was silent for [`ServerOptions::silence_limit`].
+    pub abandoned: u64,
 }
 
-/// Stops a running server from another thread.
+/// The live counters behind [`PortCounts`], shared by a session and the handles.
+#[derive(Debug, Default)]
+struct LiveCounts {
+    port: u16,
+    races: AtomicU64,
+    ticks: AtomicU64,
+    timeouts: AtomicU64,
+    ignored: AtomicU64,
+    foreign: AtomicU64,
+    abandoned: AtomicU64,
+}
+
+impl LiveCounts {
+    fn bump(counter: &AtomicU64) -> u64 {
+        counter.fetch_add(1, Ordering::Relaxed) + 1
+    }
+
+    fn snapshot(&self) -> PortCounts {
+        let read = |c: &AtomicU64| c.load(Ordering::Relaxed);
+        PortCounts {
+            port: self.port,
+            races: read(&self.races),
+            ticks: read(&self.ticks),
+            timeouts: read(&self.timeouts),
+            ignored: read(&self.ignored),
+            foreign: read(&self.foreign),
+            abandoned: read(&self.abandoned),
+        }
+    }
+}
+
+/// Stops a running server, and reads its counts, from another thread.
 #[derive(Debug, Clone)]
-pub struct ServerHandle(Arc<AtomicBool>);
+pub struct ServerHandle {
+    stop: Arc<AtomicBool>,
+    counts: Arc<[LiveCounts]>,
+}
 
 impl ServerHandle {
     /// Ends every session: clients in a race get `***shutdown***`.
     pub fn shutdown(&self) {
-        self.0.store(true, Ordering::SeqCst);
+        self.stop.store(true, Ordering::SeqCst);
+    }
+
+    /// Each port's counts so far, in client order.
+    pub fn counts(&self) -> Vec<PortCounts> {
+        self.counts.iter().map(LiveCounts::snapshot).collect()
     }
 }
 
@@ -129,43 +206,68 @@ pub struct Server {
     track: Arc<Track>,
     sockets: Vec<UdpSocket>,
     options: ServerOptions,
-    stop: Arc<AtomicBool>,
+    handle: ServerHandle,
 }
 
 impl Server {
-    /// Binds `options.clients` consecutive UDP ports on 127.0.0.1 from `port`
-    /// (3001 is scr_server's). Port 0 lets the OS pick each port.
+    /// Binds `options.clients` consecutive UDP ports on `options.address` from
+    /// `port` (3001 is scr_server's). Port 0 lets the OS pick each port.
+    ///
+    /// Refuses 0 clients, a 0-lap race, and ports that would run past 65535.
     pub fn bind(
         track: impl Into<Arc<Track>>,
         port: u16,
         options: ServerOptions,
     ) -> Result<Self, ServerError> {
-        let mut sockets = Vec::with_capacity(options.clients);
-        for k in 0..options.clients.max(1) {
-            let p = if port == 0 { 0 } else { port + k as u16 };
-            let socket = UdpSocket::bind((Ipv4Addr::LOCALHOST, p))
-                .map_err(|source| ServerError::Bind { port: p, source })?;
+        let ports = ports(port, options.clients)?;
+        if options.sim.laps == Some(0) {
+            return Err(ServerError::Option {
+                option: "laps",
+                value: "0".into(),
+                why: "a race needs at least 1 lap (or no limit)",
+            });
+        }
+        let mut sockets = Vec::with_capacity(ports.len());
+        for p in ports {
+            let address = SocketAddr::new(options.address, p);
+            let socket =
+                UdpSocket::bind(address).map_err(|source| ServerError::Bind { address, source })?;
             sockets.push(socket);
         }
+        let counts: Arc<[LiveCounts]> = sockets
+            .iter()
+            .map(|s| LiveCounts {
+                port: s.local_addr().map(|a| a.port()).unwrap_or(0),
+                ..LiveCounts::default()
+            })
+            .collect();
         Ok(Self {
             track: track.into(),
             sockets,
             options,
-            stop: Arc::new(AtomicBool::new(false)),
+            handle: ServerHandle {
+                stop: Arc::new(AtomicBool::new(false)),
+                counts,
+            },
         })
     }
 
     /// The bound ports, in client order.
     pub fn ports(&self) -> Vec<u16> {
-        self.sockets
-            .iter()
-            .map(|s| s.local_addr().map(|a| a.port()).unwrap_or(0))
+        self.handle.counts.iter().map(|c| c.port).collect()
+    }
+
+    /// The bound addresses, in client order.
+    pub fn local_addrs(&self) -> Vec<SocketAddr> {
+        self.ports()
+            .into_iter()
+            .map(|p| SocketAddr::new(self.options.address, p))
             .collect()
     }
 
-    /// A handle that stops the server.
+    /// A handle that stops the server and reads its counts.
     pub fn handle(&self) -> ServerHandle {
-        ServerHandle(Arc::clone(&self.stop))
+        self.handle.clone()
     }
 
     /// Serves every port, one thread each, until all sessions end.
@@ -174,22 +276,24 @@ impl Server {
             track,
             sockets,
             options,
-            stop,
+            handle,
         } = self;
         let threads: Vec<_> = sockets
             .into_iter()
-            .map(|socket| {
-                let port = socket.local_addr().map(|a| a.port()).unwrap_or(0);
+            .enumerate()
+            .map(|(k, socket)| {
+                let counts = Arc::clone(&handle.counts);
+                let port = counts[k].port;
                 let session = Session {
                     socket,
                     port,
                     world: Simulation::new(Arc::clone(&track), options.sim.clone()),
                     options: options.clone(),
-                    stop: Arc::clone(&stop),
-                    report: SessionReport {
-                        port,
-                        ..SessionReport::default()
-                    },
+                    stop: Arc::clone(&handle.stop),
+                    counts,
+                    index: k,
+                    lap_times: Vec::new(),
+                    read_timeout: None,
                 };
                 (port, std::thread::spawn(move || session.serve()))
             })
@@ -205,20 +309,49 @@ impl Server {
     }
 }
 
-/// One port: one client, one simulation.
+/// The ports of `clients` clients from `first` (all 0 when the OS picks them).
+fn ports(first: u16, clients: usize) -> Result<Vec<u16>, ServerError> {
+    if clients == 0 {
+        return Err(ServerError::Option {
+            option: "clients",
+            value: "0".into(),
+            why: "a server needs at least 1 client port",
+        });
+    }
+    if first == 0 {
+        return Ok(vec![0; clients]);
+    }
+    let last = usize::from(first) + clients - 1;
+    if last > usize::from(u16::MAX) {
+        return Err(ServerError::Option {
+            option: "port",
+            value: format!("{first} with {clients} clients (last port {last})"),
+            why: "the consecutive ports run past 65535",
+        });
+    }
+    Ok((0..clients).map(|k| first + k as u16).collect())
+}
+
+/// One port: one client at a time, one simulation.
 struct Session {
     socket: UdpSocket,
     port: u16,
     world: Simulation,
     options: ServerOptions,
     stop: Arc<AtomicBool>,
-    report: SessionReport,
+    counts: Arc<[LiveCounts]>,
+    index: usize,
+    lap_times: Vec<f64>,
+    /// The socket's read timeout as last set (set again only when it changes).
+    read_timeout: Option<Duration>,
 }
 
 /// How a race ended.
 enum RaceEnd {
     /// The client asked for a restart (meta 1).
     Restart,
+    /// The client was silent for the silence limit; the port serves the next one.
+    Abandoned,
     /// The race is over or the server was stopped.
     Shutdown,
 }
@@ -231,40 +364,72 @@ impl Session {
         }
     }
 
+    fn counts(&self) -> &LiveCounts {
+        &self.counts[self.index]
+    }
+
     fn log(&self, what: std::fmt::Arguments<'_>) {
         if self.options.verbose {
             eprintln!("[scr-sim :{}] {what}", self.port);
         }
     }
 
+    fn set_read_timeout(&mut self, timeout: Duration) -> Result<(), ServerError> {
+        // Never zero, which the OS reads as "block forever".
+        let timeout = timeout.max(Duration::from_micros(1));
+        if self.read_timeout != Some(timeout) {
+            self.socket
+                .set_read_timeout(Some(timeout))
+                .map_err(|e| self.io(e))?;
+            self.read_timeout = Some(timeout);
+        }
+        Ok(())
+    }
+
     fn serve(mut self) -> Result<SessionReport, ServerError> {
         loop {
             let Some((client, angles)) = self.wait_for_identification()? else {
-                return Ok(self.report);
+                return Ok(self.report());
             };
-            self.report.races += 1;
-            match self.race(client, angles)? {
-                RaceEnd::Restart => {
-                    self.log(format_args!("restarting the race"));
+            let races = LiveCounts::bump(&self.counts().races);
+            let end = self.race(client, angles)?;
+            let counts = self.counts().snapshot();
+            let why = match end {
+                RaceEnd::Restart => "the client asked for a restart",
+                RaceEnd::Abandoned => "the client went silent",
+                RaceEnd::Shutdown => "the race is over",
+            };
+            self.log(format_args!(
+                "race {races} with {client} ended ({why}); on this port so far: {} ticks, \
+                 {} timeouts, {} datagrams from other addresses dropped, {} ignored",
+                counts.ticks, counts.timeouts, counts.foreign, counts.ignored
+            ));
+            match end {
+                RaceEnd::Restart | RaceEnd::Abandoned => {
                     if self
                         .options
                         .max_races
-                        .is_some_and(|m| self.report.races >= m)
+                        .is_some_and(|m| races >= u64::from(m))
                     {
-                        return Ok(self.report);
+                        return Ok(self.report());
                     }
                 }
-                RaceEnd::Shutdown => return Ok(self.report),
+                RaceEnd::Shutdown => return Ok(self.report()),
             }
         }
     }
 
-    /// Waits for `SCR…`, ignoring anything else; `None` when stopped.
+    fn report(self) -> SessionReport {
+        SessionReport {
+            counts: self.counts().snapshot(),
+            lap_times: self.lap_times,
+        }
+    }
+
+    /// Waits for `SCR…` from anyone, ignoring anything else; `None` when stopped.
     fn wait_for_identification(&mut self) -> Result<Option<(SocketAddr, [f64; 19])>, ServerError> {
         self.log(format_args!("waiting for request on port {}", self.port));
-        self.socket
-            .set_read_timeout(Some(POLL))
-            .map_err(|e| self.io(e))?;
+        self.set_read_timeout(POLL)?;
         let mut buf = [0u8; MAX_DATAGRAM];
         loop {
             if self.stop.load(Ordering::SeqCst) {
@@ -287,26 +452,63 @@ impl Session {
                     return Ok(Some((from, id.angles)));
                 }
                 Err(e) => {
-                    self.report.ignored += 1;
+                    LiveCounts::bump(&self.counts().ignored);
                     self.log(format_args!("ignoring a datagram from {from}: {e}"));
                 }
             }
         }
     }
 
-    /// One race from the start until restart or shutdown.
+    /// Waits until `deadline` for a datagram from `client`; every datagram from
+    /// another address is counted and dropped. `Ok(None)` on timeout.
+    fn recv_from_client(
+        &mut self,
+        client: SocketAddr,
+        deadline: Instant,
+        buf: &mut [u8],
+    ) -> Result<Option<usize>, ServerError> {
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Ok(None);
+            }
+            // The whole tick's timeout in the usual case, so the call is skipped.
+            self.set_read_timeout(if left >= self.options.timeout {
+                self.options.timeout
+            } else {
+                left
+            })?;
+            match self.socket.recv_from(buf) {
+                Ok((n, from)) if from == client => return Ok(Some(n)),
+                Ok((_, from)) => {
+                    let dropped = LiveCounts::bump(&self.counts().foreign);
+                    // The first and then every power of ten: a flood must not flood stderr.
+                    if is_power_of_ten(dropped) {
+                        self.log(format_args!(
+                            "dropped a datagram from {from}: the race belongs to {client} \
+                             ({dropped} dropped on this port)"
+                        ));
+                    }
+                }
+                Err(e) if is_timeout(&e) || e.kind() == io::ErrorKind::ConnectionReset => {
+                    return Ok(None);
+                }
+                Err(e) => return Err(self.io(e)),
+            }
+        }
+    }
+
+    /// One race from the start until restart, silence or shutdown.
     fn race(&mut self, client: SocketAddr, angles: [f64; 19]) -> Result<RaceEnd, ServerError> {
-        // A fresh world, or one the previous race's `meta 1` already restarted.
+        // A fresh world, or one the previous race's end already restarted.
         self.world.set_angles(angles);
-        self.socket
-            .set_read_timeout(Some(self.options.timeout.max(Duration::from_micros(1))))
-            .map_err(|e| self.io(e))?;
         let mut frame = SensorFrame::default();
         let mut out = Vec::with_capacity(1024);
         let mut buf = [0u8; MAX_DATAGRAM];
         let mut action = Action::default();
         let wall_start = Instant::now();
         let sim_start = self.world.time();
+        let mut last_heard = Instant::now();
         loop {
             if self.stop.load(Ordering::SeqCst) {
                 self.socket
@@ -320,18 +522,34 @@ impl Session {
             out.push(0);
             self.socket.send_to(&out, client).map_err(|e| self.io(e))?;
 
-            match self.socket.recv_from(&mut buf) {
-                Ok((n, _)) => action = Action::parse(&buf[..n]),
-                Err(e) if is_timeout(&e) || e.kind() == io::ErrorKind::ConnectionReset => {
-                    self.report.timeouts += 1;
-                    self.log(format_args!("Timeout for client answer"));
+            let deadline = Instant::now() + self.options.timeout;
+            match self.recv_from_client(client, deadline, &mut buf)? {
+                Some(n) => {
+                    action = Action::parse(&buf[..n]);
+                    last_heard = Instant::now();
                 }
-                Err(e) => return Err(self.io(e)),
+                None => {
+                    LiveCounts::bump(&self.counts().timeouts);
+                    self.log(format_args!("Timeout for client answer"));
+                    if self
+                        .options
+                        .silence_limit
+                        .is_some_and(|limit| last_heard.elapsed() >= limit)
+                    {
+                        // Tell the client, in case it comes back, and serve the next one.
+                        self.socket
+                            .send_to(SHUTDOWN, client)
+                            .map_err(|e| self.io(e))?;
+                        self.world.restart();
+                        LiveCounts::bump(&self.counts().abandoned);
+                        return Ok(RaceEnd::Abandoned);
+                    }
+                }
             }
             let outcome = self.world.step(&action);
-            self.report.ticks += 1;
+            LiveCounts::bump(&self.counts().ticks);
             if let Some(lap) = outcome.lap_time {
-                self.report.lap_times.push(lap);
+                self.lap_times.push(lap);
                 self.log(format_args!("lap {lap:.3} s"));
             }
             if outcome.restarted {
@@ -356,9 +574,38 @@ impl Session {
     }
 }
 
+fn is_power_of_ten(mut n: u64) -> bool {
+    while n >= 10 && n % 10 == 0 {
+        n /= 10;
+    }
+    n == 1
+}
+
 fn is_timeout(e: &io::Error) -> bool {
     matches!(
         e.kind(),
         io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ports_are_consecutive_and_never_wrap() {
+        assert_eq!(ports(3001, 3).unwrap(), vec![3001, 3002, 3003]);
+        assert_eq!(ports(65533, 3).unwrap(), vec![65533, 65534, 65535]);
+        assert_eq!(ports(0, 2).unwrap(), vec![0, 0]);
+        let err = ports(65535, 3).unwrap_err().to_string();
+        assert!(err.contains("65535 with 3 clients") && err.contains("65537"), "{err}");
+        let err = ports(3001, 0).unwrap_err().to_string();
+        assert!(err.contains("clients = 0"), "{err}");
+    }
+
+    #[test]
+    fn powers_of_ten_are_logged() {
+        let logged: Vec<u64> = (1..=1000).filter(|&n| is_power_of_ten(n)).collect();
+        assert_eq!(logged, vec![1, 10, 100, 1000]);
+    }
 }

@@ -134,8 +134,8 @@ fn handshake_ticks_bad_datagrams_restart_and_shutdown() {
         send(&c, &Action::default());
     }
     let reports = server.join().unwrap();
-    assert_eq!(reports[0].races, 2);
-    assert_eq!(reports[0].ignored, 1);
+    assert_eq!(reports[0].counts.races, 2);
+    assert_eq!(reports[0].counts.ignored, 1);
 }
 
 #[test]
@@ -160,16 +160,17 @@ fn a_silent_client_gets_one_message_per_timeout_with_the_last_action() {
     }
     handle.shutdown();
     let reports = server.join().unwrap();
-    assert!(reports[0].timeouts >= 20, "{:?}", reports[0]);
+    assert!(reports[0].counts.timeouts >= 20, "{:?}", reports[0]);
 }
 
 #[test]
 fn the_race_ends_with_shutdown_after_the_last_lap() {
-    // A 0-lap race finishes at the first line crossing, 25 m from the grid.
+    // One lap of the oval from the grid: the line 25 m ahead starts lap 1, the next
+    // crossing ends the race (about 2000 ticks).
     let options = ServerOptions {
         timeout: Duration::from_secs(2),
         sim: SimConfig {
-            laps: Some(0),
+            laps: Some(1),
             ..SimConfig::default()
         },
         ..ServerOptions::default()
@@ -180,20 +181,25 @@ fn the_race_ends_with_shutdown_after_the_last_lap() {
     assert_eq!(recv(&c), b"***identified***\0");
     let mut driver = SimpleDriver::new();
     let mut last = None;
-    for _ in 0..2000 {
+    let mut shut_down = false;
+    for _ in 0..20_000 {
         let msg = recv(&c);
         if msg == b"***shutdown***\0" {
+            shut_down = true;
             break;
         }
         let f = SensorFrame::parse(&msg[..msg.len() - 1], Strictness::Strict).unwrap();
         send(&c, &driver.drive(&f));
         last = Some(f);
     }
+    assert!(shut_down, "no ***shutdown*** after 20000 ticks");
     let f = last.unwrap();
     // It crossed the line (distFromStart wrapped) and the batch ran out within 2 s.
     assert!(f.dist_from_start < 100.0, "{}", f.dist_from_start);
     assert!(f.cur_lap_time < 10.0, "{}", f.cur_lap_time);
-    server.join().unwrap();
+    assert!(f.last_lap_time > 20.0, "{}", f.last_lap_time);
+    let reports = server.join().unwrap();
+    assert_eq!(reports[0].lap_times.len(), 1);
 }
 
 #[test]
@@ -241,7 +247,7 @@ fn several_clients_get_consecutive_ports_and_their_own_race() {
     send(&b, &Action::default());
     let reports = t.join().unwrap();
     assert_eq!(reports.len(), 2);
-    assert!(reports.iter().all(|r| r.races == 1));
+    assert!(reports.iter().all(|r| r.counts.races == 1));
 }
 
 #[test]
