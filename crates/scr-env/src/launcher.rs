@@ -2,6 +2,12 @@
 //!
 //! Long TORCS sessions grow with every `meta 1` restart, and a race that ends with
 //! `***shutdown***` ends the process; a launcher keeps a server available either way.
+//! gym_torcs relaunches TORCS every few episodes for the same reason.
+//!
+//! A command line from a user (`--torcs-command "torcs -r ~/race-{port}.xml"`) is split
+//! as a POSIX shell would split it (quotes, backslashes; no variables or globs), and
+//! `{port}` becomes the port of the server the launcher belongs to, so one command
+//! line serves a pool of servers with one race file per port.
 
 use std::process::{Child, Command, Stdio};
 
@@ -34,6 +40,28 @@ impl TorcsLauncher {
             episodes_since_launch: 0,
             launches: 0,
         }
+    }
+
+    /// A launcher for a command line typed by a user, split into words as a POSIX
+    /// shell does; every `{port}` in it becomes `port`. An empty line or an unclosed
+    /// quote is an error naming the line.
+    pub fn from_command_line(line: &str, port: u16) -> Result<Self, EnvError> {
+        let bad = |why| EnvError::Config {
+            key: "torcs_command",
+            value: format!("{line:?}"),
+            why,
+        };
+        let words =
+            shlex::split(line).ok_or_else(|| bad("an unclosed quote or a trailing backslash"))?;
+        let port = port.to_string();
+        let mut words = words.into_iter().map(|w| w.replace("{port}", &port));
+        let command = words.next().ok_or_else(|| bad("no command"))?;
+        Ok(Self::new(command, words))
+    }
+
+    /// The program and its arguments, as they will be started.
+    pub fn command_line(&self) -> (&str, &[String]) {
+        (&self.command, &self.args)
     }
 
     /// Starts a fresh process every `episodes` episodes (0 or `None`: only when the
@@ -140,6 +168,41 @@ mod tests {
         }
         assert!(launcher.before_episode().unwrap());
         assert_eq!(launcher.launches(), 2);
+    }
+
+    #[test]
+    fn a_command_line_is_split_like_a_shell_and_gets_its_port() {
+        let launcher = TorcsLauncher::from_command_line(
+            r#"torcs -r "/home/me/my races/race-{port}.xml" -nofuel -t 1000000"#,
+            3002,
+        )
+        .unwrap();
+        let (command, args) = launcher.command_line();
+        assert_eq!(command, "torcs");
+        assert_eq!(
+            args,
+            [
+                "-r",
+                "/home/me/my races/race-3002.xml",
+                "-nofuel",
+                "-t",
+                "1000000"
+            ]
+        );
+        for bad in ["", "   ", "torcs -r 'race.xml"] {
+            let err = TorcsLauncher::from_command_line(bad, 3001).unwrap_err();
+            assert!(err.to_string().contains("torcs_command"), "{bad:?}: {err}");
+        }
+    }
+
+    #[test]
+    fn a_command_line_launcher_starts_its_command() {
+        let mut launcher = TorcsLauncher::from_command_line("sleep '30'", 3001)
+            .unwrap()
+            .relaunch_every(3);
+        assert!(launcher.before_episode().unwrap());
+        assert!(launcher.is_running());
+        launcher.stop();
     }
 
     #[test]

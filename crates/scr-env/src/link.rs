@@ -32,6 +32,12 @@ pub trait Link {
 
     /// Sends `action` and waits for the next tick.
     fn step(&mut self, action: &Action, frame: &mut SensorFrame) -> Result<Tick, EnvError>;
+
+    /// Ends the running race, if any, so the server is free for another client (a UDP
+    /// link sends `meta 1`). The next [`Link::reset`] starts a new race as usual.
+    fn close(&mut self) -> Result<(), EnvError> {
+        Ok(())
+    }
 }
 
 impl<L: Link + ?Sized> Link for Box<L> {
@@ -46,6 +52,10 @@ impl<L: Link + ?Sized> Link for Box<L> {
     fn step(&mut self, action: &Action, frame: &mut SensorFrame) -> Result<Tick, EnvError> {
         (**self).step(action, frame)
     }
+
+    fn close(&mut self) -> Result<(), EnvError> {
+        (**self).close()
+    }
 }
 
 impl<L: Link + ?Sized> Link for &mut L {
@@ -59,5 +69,9 @@ impl<L: Link + ?Sized> Link for &mut L {
 
     fn step(&mut self, action: &Action, frame: &mut SensorFrame) -> Result<Tick, EnvError> {
         (**self).step(action, frame)
+    }
+
+    fn close(&mut self) -> Result<(), EnvError> {
+        (**self).close()
     }
 }

@@ -6,6 +6,12 @@
 //! answered by one action; `meta 1` asks for a restart, answered by `***restart***`,
 //! after which the server reopens its port and waits for a new identification (the
 //! first try is often lost); `***shutdown***` ends the race.
+//!
+//! A one-car server races one client at a time and ignores (real TORCS: reads as an
+//! action) every identification while its race runs, so a link is meant to live for a
+//! whole run: each [`Link::reset`] ends the running race with `meta 1` and identifies
+//! again from the same socket, and [`UdpLink::close`] (or dropping the link) sends a
+//! last `meta 1`, leaving the server waiting for its next client.
 
 use std::io;
 use std::net::{Ipv4Addr, Ipv6Addr, SocketAddr, ToSocketAddrs, UdpSocket};
@@ -86,6 +92,9 @@ pub struct UdpCounters {
     pub foreign_datagrams: u64,
     /// Sensor messages dropped because a newer one was already queued.
     pub stale_frames: u64,
+    /// `meta 1` requests that got no `***restart***` in time (the link identified
+    /// afresh anyway).
+    pub restarts_unanswered: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -299,25 +308,35 @@ impl UdpLink {
         })
     }
 
-    /// Sends `meta 1` and waits for `***restart***` (or `***shutdown***`).
+    /// Sends `meta 1` and waits for `***restart***` (or `***shutdown***`). Whatever
+    /// happens the session is over: the next step is an identification.
     fn request_restart(&mut self, frame: &mut SensorFrame) -> Result<(), EnvError> {
+        self.session = Session::Unidentified;
+        // Ticks the server ran while nobody answered (between episodes) are stale; a
+        // `***shutdown***` among them means the race is over already (the server gave
+        // it up, or it ended) and there is nothing to restart.
+        loop {
+            match self.recv_queued(frame) {
+                Ok(None) => break,
+                Ok(Some(ServerDatagram::Shutdown | ServerDatagram::Restart)) => return Ok(()),
+                Ok(Some(_)) | Err(EnvError::Garbled { .. }) => {}
+                Err(e) => return Err(e),
+            }
+        }
         let restart = Action::restart();
         self.send_action(&restart)?;
         let started = Instant::now();
         let deadline = started + self.config.restart_timeout;
         loop {
-            match self.recv(deadline, frame, false)? {
-                Some(ServerDatagram::Restart | ServerDatagram::Shutdown) => {
-                    self.session = Session::Unidentified;
-                    return Ok(());
-                }
+            // A `meta 1` answering a tick that crossed the restart reaches a closed port
+            // (TORCS reloads the race): the "port unreachable" it earns is no failure.
+            match self.recv(deadline, frame, true)? {
+                Some(ServerDatagram::Restart | ServerDatagram::Shutdown) => return Ok(()),
                 // Ticks already on their way when the server read meta 1: TORCS's race
                 // manager may still run a few; each may wait for an answer.
                 Some(ServerDatagram::Sensors) => self.send_action(&restart)?,
                 Some(ServerDatagram::Identified) => {}
                 None => {
-                    // Whatever happened to that race, the next reset identifies afresh.
-                    self.session = Session::Unidentified;
                     return Err(EnvError::ServerSilent {
                         server: self.config.server,
                         waited: started.elapsed(),
@@ -326,6 +345,17 @@ impl UdpLink {
                 }
             }
         }
+    }
+
+    /// Ends the running race with `meta 1` and waits (up to `restart_timeout`) for
+    /// the server's `***restart***`, so the server is ready for another client; does
+    /// nothing when no race runs. Dropping the link sends the `meta 1` without waiting.
+    pub fn close(&mut self) -> Result<(), EnvError> {
+        if self.session != Session::Racing {
+            return Ok(());
+        }
+        let mut frame = SensorFrame::default();
+        self.request_restart(&mut frame)
     }
 
     /// Waits for the next sensor message; keeps only the newest if several are queued.
@@ -433,7 +463,14 @@ impl Link for UdpLink {
             self.session = Session::Unidentified;
         }
         if self.session == Session::Racing {
-            self.request_restart(frame)?;
+            match self.request_restart(frame) {
+                Ok(()) => {}
+                // No ***restart***: the server may have given the race up and be waiting
+                // for an identification already (its ***shutdown*** lost in a full
+                // receive buffer). If it is not, identifying fails in its turn.
+                Err(EnvError::ServerSilent { .. }) => self.counters.restarts_unanswered += 1,
+                Err(e) => return Err(e),
+            }
         }
         self.identify(frame)?;
         match self.next_frame(frame, "waiting for the first sensor message")? {
@@ -454,6 +491,20 @@ impl Link for UdpLink {
         }
         self.send_action(action)?;
         self.next_frame(frame, "waiting for sensors after an action")
+    }
+
+    fn close(&mut self) -> Result<(), EnvError> {
+        UdpLink::close(self)
+    }
+}
+
+impl Drop for UdpLink {
+    /// Leaves the server free for the next client: a race still running gets `meta 1`
+    /// (one datagram, not waited for; [`UdpLink::close`] waits for the answer).
+    fn drop(&mut self) {
+        if self.session == Session::Racing {
+            let _ = self.send_action(&Action::restart());
+        }
     }
 }
 

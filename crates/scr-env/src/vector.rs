@@ -114,15 +114,43 @@ impl<L: Link + Send> VecEnv<L> {
 
 impl VecEnv<UdpLink> {
     /// `count` UDP environments on `base.server`'s port, port + 1, …
-    /// (TORCS numbers its SCR cars' ports 3001, 3002, …).
+    /// (TORCS numbers its SCR cars' ports 3001, 3002, …); ports past 65535 are an error.
     pub fn udp(base: &UdpConfig, count: u16, config: &EnvConfig) -> Result<Self, EnvError> {
+        let first = base.server.port();
+        if count > 0 && first.checked_add(count - 1).is_none() {
+            return Err(EnvError::Config {
+                key: "vector.count",
+                value: format!("{count} servers from port {first}"),
+                why: "the consecutive ports run past 65535",
+            });
+        }
         let envs = (0..count)
             .map(|i| {
                 let mut udp = base.clone();
-                udp.server.set_port(base.server.port() + i);
+                udp.server.set_port(first + i);
                 RacingEnv::new(UdpLink::connect(udp)?, config.clone())
             })
             .collect::<Result<Vec<_>, _>>()?;
         Self::new(envs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn udp_ports_past_65535_are_an_error_not_a_wrap() {
+        let base = UdpConfig::localhost(65535);
+        let err = VecEnv::udp(&base, 3, &EnvConfig::thesis()).unwrap_err();
+        assert!(
+            err.to_string().contains("3 servers from port 65535"),
+            "{err}"
+        );
+        // The last port itself is fine (nothing is sent before a reset).
+        assert_eq!(
+            VecEnv::udp(&base, 1, &EnvConfig::thesis()).unwrap().len(),
+            1
+        );
     }
 }

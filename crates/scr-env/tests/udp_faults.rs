@@ -240,24 +240,72 @@ fn late_answers_are_counted_from_curlaptime_jumps_and_stale_frames_skipped() {
 }
 
 #[test]
-fn a_restart_that_never_comes_is_an_error_and_the_next_reset_identifies_afresh() {
+fn a_restart_that_never_comes_falls_back_to_identifying_afresh() {
+    // A server that gave the race up (its ***shutdown*** lost) waits for an
+    // identification and reads meta 1 as nothing: the reset identifies anyway.
     let mut server = FakeServer::bind();
     let mut env = env_for(&server);
     let handle = thread::spawn(move || {
         server.accept();
         server.send_frame(&frame_at(1.0, 50.0, 0.0));
-        // The meta 1 arrives; this server ignores it (hung race manager).
+        // The meta 1 arrives; this server ignores it.
         assert!(server.recv_action().is_restart());
-        // The client gives up and identifies again.
         server.accept();
         server.send_frame(&frame_at(-0.982, 0.0, 0.0));
     });
     env.reset(0).unwrap();
     let started = Instant::now();
-    let err = env.reset(1).unwrap_err();
-    assert!(err.to_string().contains("***restart***"), "{err}");
-    assert!(started.elapsed() < Duration::from_secs(4));
-    env.reset(2).unwrap();
+    env.reset(1).unwrap();
+    let waited = started.elapsed();
     handle.join().unwrap();
     assert_eq!(env.frame().cur_lap_time, -0.982);
+    assert!(
+        waited >= Duration::from_secs(2) && waited < Duration::from_secs(5),
+        "restart_timeout is 2 s: {waited:?}"
+    );
+    assert_eq!(env.link().counters().restarts_unanswered, 1);
+    assert_eq!(env.link().counters().races, 2);
+}
+
+#[test]
+fn a_server_that_gave_the_race_up_is_not_asked_to_restart() {
+    // Between episodes the server ticked on without answers and then sent
+    // ***shutdown*** (erl-racing serve's silence limit): all of it waits in the queue.
+    let mut server = FakeServer::bind();
+    let mut env = env_for(&server);
+    let (queued, is_queued) = std::sync::mpsc::channel::<()>();
+    let (reset_done, episode_over) = std::sync::mpsc::channel::<()>();
+    let handle = thread::spawn(move || {
+        server.accept();
+        server.send_frame(&frame_at(1.0, 50.0, 0.0));
+        episode_over.recv().unwrap();
+        for k in 1..=5 {
+            server.send_frame(&frame_at(1.0 + 0.02 * f64::from(k), 50.0, 0.0));
+        }
+        server.send_raw(b"***shutdown***\0");
+        queued.send(()).unwrap();
+        // The next datagram is the new identification, not a meta 1.
+        let next = server.recv();
+        assert!(
+            next.starts_with(b"SCR(init"),
+            "{:?}",
+            String::from_utf8_lossy(&next)
+        );
+        server.send_raw(b"***identified***\0");
+        server.send_frame(&frame_at(-0.982, 0.0, 0.0));
+    });
+    env.reset(0).unwrap();
+    reset_done.send(()).unwrap();
+    is_queued.recv().unwrap();
+    thread::sleep(Duration::from_millis(20));
+    let started = Instant::now();
+    env.reset(1).unwrap();
+    handle.join().unwrap();
+    assert!(
+        started.elapsed() < Duration::from_secs(1),
+        "{:?}",
+        started.elapsed()
+    );
+    assert_eq!(env.frame().cur_lap_time, -0.982);
+    assert_eq!(env.link().counters().restarts_unanswered, 0);
 }

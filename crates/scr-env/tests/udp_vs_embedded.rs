@@ -77,9 +77,9 @@ fn udp_and_in_process_episodes_are_identical() {
 
     stop.shutdown();
     let reports = serving.join().unwrap().unwrap();
-    assert_eq!(reports[0].races, 2);
+    assert_eq!(reports[0].counts.races, 2);
     // Only the tick after our last step went unanswered: the episode ended on our side.
-    assert!(reports[0].timeouts <= 1, "{:?}", reports[0]);
+    assert!(reports[0].counts.timeouts <= 1, "{:?}", reports[0]);
 }
 
 #[test]

@@ -1,6 +1,8 @@
 //! A scriptable fake SCR server on loopback, for fault tests.
 #![allow(dead_code)]
 
+pub mod scr_server;
+
 use std::net::{SocketAddr, UdpSocket};
 use std::time::Duration;
 
