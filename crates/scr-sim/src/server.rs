@@ -598,7 +598,10 @@ mod tests {
         assert_eq!(ports(65533, 3).unwrap(), vec![65533, 65534, 65535]);
         assert_eq!(ports(0, 2).unwrap(), vec![0, 0]);
         let err = ports(65535, 3).unwrap_err().to_string();
-        assert!(err.contains("65535 with 3 clients") && err.contains("65537"), "{err}");
+        assert!(
+            err.contains("65535 with 3 clients") && err.contains("65537"),
+            "{err}"
+        );
         let err = ports(3001, 0).unwrap_err().to_string();
         assert!(err.contains("clients = 0"), "{err}");
     }

@@ -44,7 +44,11 @@ fn start(
     let server = Server::bind(Track::builtin("e-track-5").unwrap(), 0, options).unwrap();
     let port = server.ports()[0];
     let handle = server.handle();
-    (port, handle, std::thread::spawn(move || server.run().unwrap()))
+    (
+        port,
+        handle,
+        std::thread::spawn(move || server.run().unwrap()),
+    )
 }
 
 /// One lap of the oval with the simple driver; every datagram the client received.
@@ -119,11 +123,20 @@ fn a_stranger_flooding_actions_and_meta_1_changes_nothing_and_is_counted() {
     assert_eq!(reports[0].lap_times, quiet[0].lap_times);
     let counts = reports[0].counts;
     assert_eq!(counts.races, 1);
-    assert_eq!(counts.ticks, quiet[0].counts.ticks, "a dropped datagram is no tick");
-    assert!(live.foreign > 0, "the counts are visible while it runs: {live:?}");
+    assert_eq!(
+        counts.ticks, quiet[0].counts.ticks,
+        "a dropped datagram is no tick"
+    );
+    assert!(
+        live.foreign > 0,
+        "the counts are visible while it runs: {live:?}"
+    );
     // Stranger datagrams after the race are ignored as non-identifications.
     assert!(counts.foreign > 100, "{counts:?} of {sent} sent");
-    assert!(counts.foreign + counts.ignored <= sent, "{counts:?} of {sent} sent");
+    assert!(
+        counts.foreign + counts.ignored <= sent,
+        "{counts:?} of {sent} sent"
+    );
 }
 
 #[test]
