@@ -39,7 +39,10 @@ fn run(roughness: f64) -> (f64, f64) {
         roughness: Roughness::from_file(roughness, 4.0),
     });
     let mut car = Car::new(CarParams::trb1(), 0.0, 2.3, 0.0);
-    let mut client = SpinWatchingThrottle { target: 100.0, accel: 0.0 };
+    let mut client = SpinWatchingThrottle {
+        target: 100.0,
+        accel: 0.0,
+    };
     let (mut lowest, mut sum, mut n) = (f64::INFINITY, 0.0, 0);
     for k in 0..1500 {
         let s = *car.state();
@@ -51,7 +54,12 @@ fn run(roughness: f64) -> (f64, f64) {
         let (accel, gear) = client.update(&frame);
         // Hold the heading and the line (the probe's steering law).
         let steer = -10.0 * s.yaw / std::f64::consts::PI - 0.05 * (s.y - 2.3);
-        let controls = Controls { accel, gear, steer, ..Controls::default() };
+        let controls = Controls {
+            accel,
+            gear,
+            steer,
+            ..Controls::default()
+        };
         car.step_control(&controls, &ground, 0.020);
         if s.x > 37.0 {
             lowest = lowest.min(frame.speed_x);

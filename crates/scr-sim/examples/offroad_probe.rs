@@ -11,6 +11,9 @@ use scr_sim::bot::offroad_probe::{self, PhaseFigures, ProbePhase, ProbeTick};
 use scr_sim::track::Track;
 use scr_sim::world::{SimConfig, Simulation};
 
+/// A table row: label, the figure it shows, decimals.
+type Row = (&'static str, fn(&PhaseFigures) -> f64, usize);
+
 /// The probe driven from the grid on `track` until distRaced reaches 580 m.
 fn run(track: Track) -> Vec<ProbeTick> {
     let mut sim = Simulation::new(track, SimConfig::default());
@@ -67,10 +70,18 @@ fn main() {
         let get = |t: &[ProbeTick]| offroad_probe::phase_figures(t, phase);
         let (o, f) = (get(&ours), get(&flat));
         let t = torcs.as_deref().and_then(get);
-        let rows: [(&str, fn(&PhaseFigures) -> f64, usize); 4] = [
+        let rows: [Row; 4] = [
             ("mean acceleration (m/s²)", |x| x.mean_accel, 3),
-            ("rear wheels' spin change per tick (rad/s)", |x| x.rear_spin_step, 3),
-            ("spread of rear − front spin (rad/s)", |x| x.spin_difference_spread, 3),
+            (
+                "rear wheels' spin change per tick (rad/s)",
+                |x| x.rear_spin_step,
+                3,
+            ),
+            (
+                "spread of rear − front spin (rad/s)",
+                |x| x.spin_difference_spread,
+                3,
+            ),
             ("spread of z (mm)", |x| 1000.0 * x.z_spread, 2),
         ];
         for (label, value, digits) in rows {
@@ -81,7 +92,12 @@ fn main() {
                 (Some(o), Some(t)) => format!("{:.3}", value(&o) / value(&t)),
                 _ => "–".to_string(),
             };
-            println!("| {name} | {label} | {} | {} | {ratio} | {} |", show(o), show(t), show(f));
+            println!(
+                "| {name} | {label} | {} | {} | {ratio} | {} |",
+                show(o),
+                show(t),
+                show(f)
+            );
         }
     }
 }

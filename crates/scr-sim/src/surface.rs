@@ -51,7 +51,8 @@ impl Roughness {
     /// From a track file's `roughness` (m) and `roughness wavelength` (m).
     /// A wavelength that is not positive gives a smooth surface.
     pub fn from_file(roughness: f64, wavelength: f64) -> Self {
-        if roughness == 0.0 || !roughness.is_finite() || !(wavelength > 0.0) {
+        let positive_wavelength = wavelength > 0.0 && wavelength.is_finite();
+        if roughness == 0.0 || !roughness.is_finite() || !positive_wavelength {
             return Self::SMOOTH;
         }
         Self {
@@ -83,28 +84,33 @@ impl Roughness {
     }
 }
 
-/// `sin x` to about 1e-7 absolute for any finite `x`, without the library
-/// call: the physics asks for eight per 2 ms step on a rough surface, where
-/// `f64::sin` would cost a third of the step. (On an amplitude of at most a
+/// `sin x` to about 1e-9 absolute for any finite `x`, without the library
+/// call: the physics asks for ten per 2 ms step on a rough surface (two per
+/// wheel, and the body's pitch and roll), where `f64::sin` would cost a
+/// third of the step. (On an amplitude of at most a
 /// few centimetres the error is below a micrometre.) Deterministic: plain
 /// arithmetic, the same on every machine.
 #[inline]
-fn sine(x: f64) -> f64 {
+pub(crate) fn sine(x: f64) -> f64 {
     use std::f64::consts::{FRAC_1_PI, PI};
-    // x = k·π + r with r in [−π/2, π/2]; sin x = (−1)^k · sin r.
-    let k = (x * FRAC_1_PI).round();
-    let r = x - k * PI;
+    // x = k·π + r with r in [−π/2, π/2]; sin x = (−1)^k · sin r. The
+    // nearest k by a truncating cast (no libm `round` call).
+    let y = x * FRAC_1_PI;
+    let k = (y + 0.5f64.copysign(y)) as i64;
+    let r = x - k as f64 * PI;
     let r2 = r * r;
-    // Taylor series to r¹³: error below (π/2)¹⁵/15! ≈ 6e-10.
-    let s = r
-        * (1.0
-            - r2 / 6.0
-                * (1.0
-                    - r2 / 20.0
-                        * (1.0
-                            - r2 / 42.0
-                                * (1.0 - r2 / 72.0 * (1.0 - r2 / 110.0 * (1.0 - r2 / 156.0))))));
-    if (k as i64) % 2 == 0 { s } else { -s }
+    // Taylor series to r¹³ in Horner form: error below (π/2)¹⁵/15! ≈ 6e-10.
+    const C: [f64; 6] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    let p = C[0] + r2 * (C[1] + r2 * (C[2] + r2 * (C[3] + r2 * (C[4] + r2 * C[5]))));
+    let s = r + r * r2 * p;
+    if k & 1 == 0 { s } else { -s }
 }
 
 /// An endless plane of one surface with TORCS's roughness, its "segment"
@@ -134,10 +140,10 @@ mod tests {
     use super::{Roughness, sine};
 
     #[test]
-    fn the_fast_sine_is_within_1e_7_of_the_library_one() {
+    fn the_fast_sine_is_within_1e_9_of_the_library_one() {
         for i in -200_000..200_000 {
             let x = i as f64 * 0.0123;
-            assert!((sine(x) - x.sin()).abs() < 1e-7, "x = {x}");
+            assert!((sine(x) - x.sin()).abs() < 1e-9, "x = {x}");
         }
     }
 

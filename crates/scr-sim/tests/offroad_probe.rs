@@ -8,7 +8,9 @@
 use std::path::PathBuf;
 
 use scr_proto::SensorFrame;
-use scr_sim::bot::offroad_probe::{self, PhaseFigures, ProbePhase, ProbeTick, SpinWatchingThrottle};
+use scr_sim::bot::offroad_probe::{
+    self, PhaseFigures, ProbePhase, ProbeTick, SpinWatchingThrottle,
+};
 use scr_sim::car::fidelity::E_TRACK_2_ASPHALT;
 use scr_sim::car::{Car, CarParams, Controls};
 use scr_sim::surface::{Ground, RoughGround, Roughness, Surface};
@@ -57,9 +59,15 @@ fn the_grass_probe_matches_torcs() {
     for phase in [ProbePhase::Coast, ProbePhase::Throttle] {
         let (o, t) = (figures(&ours, phase), figures(&torcs, phase));
         let ratio = o.mean_accel / t.mean_accel;
-        assert!((ratio - 1.0).abs() < 0.03, "{phase:?} mean accel {o:?} vs {t:?}");
+        assert!(
+            (ratio - 1.0).abs() < 0.03,
+            "{phase:?} mean accel {o:?} vs {t:?}"
+        );
         let ratio = o.z_spread / t.z_spread;
-        assert!((ratio - 1.0).abs() < 0.25, "{phase:?} z spread {o:?} vs {t:?}");
+        assert!(
+            (ratio - 1.0).abs() < 0.25,
+            "{phase:?} z spread {o:?} vs {t:?}"
+        );
     }
     // Under drive the load noise shows in the rear wheels' spin.
     let (o, t) = (
@@ -67,9 +75,15 @@ fn the_grass_probe_matches_torcs() {
         figures(&torcs, ProbePhase::Throttle),
     );
     let ratio = o.rear_spin_step / t.rear_spin_step;
-    assert!((ratio - 1.0).abs() < 0.25, "rear spin change {o:?} vs {t:?}");
+    assert!(
+        (ratio - 1.0).abs() < 0.25,
+        "rear spin change {o:?} vs {t:?}"
+    );
     let ratio = o.spin_difference_spread / t.spin_difference_spread;
-    assert!((ratio - 1.0).abs() < 0.25, "spin difference spread {o:?} vs {t:?}");
+    assert!(
+        (ratio - 1.0).abs() < 0.25,
+        "spin difference spread {o:?} vs {t:?}"
+    );
 }
 
 #[test]
@@ -97,7 +111,11 @@ fn the_control_law_is_the_recorded_one() {
     );
     let mut checked = 0;
     for line in lines {
-        let f: Vec<f64> = line.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+        let f: Vec<f64> = line
+            .split(',')
+            .skip(1)
+            .map(|x| x.parse().unwrap())
+            .collect();
         let get = |c: usize| f[c - 1];
         let frame = SensorFrame {
             dist_raced: get(d),
@@ -106,7 +124,9 @@ fn the_control_law_is_the_recorded_one() {
             angle: get(a),
             ..SensorFrame::default()
         };
-        let Some(action) = offroad_probe::drive(&frame) else { continue };
+        let Some(action) = offroad_probe::drive(&frame) else {
+            continue;
+        };
         assert_eq!(action.accel, get(acc), "{line}");
         assert_eq!(action.gear, get(gear) as i32, "{line}");
         assert!((action.steer - get(steer)).abs() < 2e-3, "{line}");
@@ -130,7 +150,10 @@ fn roughness_shakes_the_rear_wheels_and_the_ride_height_deterministically() {
     assert!(r.rear_spin_step > 4.0 * f.rear_spin_step, "{r:?} vs {f:?}");
     assert!(r.z_spread > 2.0 * f.z_spread, "{r:?} vs {f:?}");
     // The mean forces stay what they were.
-    assert!((r.mean_accel / f.mean_accel - 1.0).abs() < 0.03, "{r:?} vs {f:?}");
+    assert!(
+        (r.mean_accel / f.mean_accel - 1.0).abs() < 0.03,
+        "{r:?} vs {f:?}"
+    );
     assert_eq!(run(e_track_2()), rough, "the same run twice");
 }
 
@@ -194,5 +217,8 @@ fn gravel_roughness_bogs_a_spin_watching_client_down() {
     // smooth gravel of the same friction and rolling resistance.
     let (smooth, rough) = (gravel_speed(0.0), gravel_speed(0.03));
     assert!(smooth > 35.0, "smooth gravel {smooth:.1} km/h");
-    assert!(rough < 0.85 * smooth, "rough {rough:.1} vs smooth {smooth:.1} km/h");
+    assert!(
+        rough < 0.85 * smooth,
+        "rough {rough:.1} vs smooth {smooth:.1} km/h"
+    );
 }

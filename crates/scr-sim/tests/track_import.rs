@@ -172,7 +172,9 @@ fn every_stock_torcs_track_imports() {
     let mut files = Vec::new();
     for category in std::fs::read_dir(&tracks).unwrap() {
         let category = category.unwrap().path();
-        let Ok(entries) = std::fs::read_dir(&category) else { continue };
+        let Ok(entries) = std::fs::read_dir(&category) else {
+            continue;
+        };
         for entry in entries {
             let dir = entry.unwrap().path();
             let name = dir.file_name().unwrap().to_string_lossy().into_owned();
@@ -186,12 +188,26 @@ fn every_stock_torcs_track_imports() {
     let mut failures = Vec::new();
     for xml in &files {
         match Track::from_torcs_xml(xml) {
-            Ok(t) => assert!(t.length() > 100.0, "{}: length {}", xml.display(), t.length()),
+            Ok(t) => assert!(
+                t.length() > 100.0,
+                "{}: length {}",
+                xml.display(),
+                t.length()
+            ),
             Err(e) => failures.push(format!("{}: {e}", xml.display())),
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // TORCS 1.3.7's torcs-data ships 38 tracks (docs/tracks.md).
-    assert!(files.len() >= 38, "only {} tracks under {}", files.len(), tracks.display());
-    eprintln!("{} stock tracks imported from {}", files.len(), tracks.display());
+    assert!(
+        files.len() >= 38,
+        "only {} tracks under {}",
+        files.len(),
+        tracks.display()
+    );
+    eprintln!(
+        "{} stock tracks imported from {}",
+        files.len(),
+        tracks.display()
+    );
 }

@@ -146,7 +146,11 @@ pub fn read_recording(text: &str, file: &str) -> Result<Vec<ProbeTick>, String> 
         for (k, &c) in at.iter().enumerate() {
             let field = fields.get(c).copied().unwrap_or("");
             v[k] = field.parse().map_err(|_| {
-                format!("{file}: line {}: column {:?}: bad number {field:?}", n + 2, header[c])
+                format!(
+                    "{file}: line {}: column {:?}: bad number {field:?}",
+                    n + 2,
+                    header[c]
+                )
             })?;
         }
         if let Some(phase) = ProbePhase::at(v[0]) {
@@ -190,9 +194,7 @@ pub fn phase_figures(ticks: &[ProbeTick], phase: ProbePhase) -> Option<PhaseFigu
     let mean_accel = (last.speed_x - first.speed_x) / 3.6 / (last.time - first.time);
     let steps: Vec<f64> = t
         .windows(2)
-        .flat_map(|w| {
-            [2, 3].map(|i| (w[1].wheel_spin[i] - w[0].wheel_spin[i]).abs())
-        })
+        .flat_map(|w| [2, 3].map(|i| (w[1].wheel_spin[i] - w[0].wheel_spin[i]).abs()))
         .collect();
     let difference: Vec<f64> = t
         .iter()

@@ -16,6 +16,7 @@
 //! and the loads are the quasi-static ones, bit for bit.
 
 use super::params::CarParams;
+use crate::surface::sine;
 
 /// Largest damper speed TORCS uses, m/s (`SUSP_DAMPER_MAX_VELOCITY`).
 const MAX_DAMPER_SPEED: f64 = 10.0;
@@ -72,7 +73,7 @@ impl Ride {
         }
         let s = &p.suspension;
         let b = s.bellcrank;
-        let (sin_pitch, sin_roll) = (self.pitch.0.sin(), self.roll.0.sin());
+        let (sin_pitch, sin_roll) = (sine(self.pitch.0), sine(self.roll.0));
         let mut fz = [0.0; 4];
         let mut extra = [0.0; 4];
         for i in 0..4 {
@@ -145,7 +146,10 @@ impl Ride {
     /// Every state below 1e-9 (m, m/s, rad, rad/s).
     fn is_negligible(&self) -> bool {
         let small = |x: f64| x.abs() < 1e-9;
-        self.extension.iter().chain(&self.wheel_speed).all(|&x| small(x))
+        self.extension
+            .iter()
+            .chain(&self.wheel_speed)
+            .all(|&x| small(x))
             && [self.heave, self.pitch, self.roll]
                 .iter()
                 .all(|&(a, b)| small(a) && small(b))

@@ -158,7 +158,8 @@ impl SurfaceTable<'_> {
             })?;
         self.names.push(name.to_string());
         self.materials.push(*m);
-        self.index.insert(name.to_string(), self.materials.len() - 1);
+        self.index
+            .insert(name.to_string(), self.materials.len() - 1);
         Ok(self.materials.len() - 1)
     }
 }
