@@ -164,7 +164,7 @@ impl RunDir {
         Ok(EpisodeLog::open(self.file("episodes.csv"))?)
     }
 
-    /// Records the end of this session in the manifest.
+    /// Records the end of this invocation (a run and each of its resumes) in the manifest.
     pub fn finish(&mut self) -> Result<(), RunDirError> {
         self.manifest.finished = Some(utc_now());
         self.write_manifest()

@@ -132,7 +132,7 @@ impl StageProgress {
         }
     }
 
-    /// Writes the progress atomically, adding the time of this session.
+    /// Writes the progress atomically, adding the time of this invocation.
     pub(crate) fn save(&self, dir: &RunDir, stage: &str, session: Instant) -> anyhow::Result<()> {
         let now = Self {
             wall_clock_s: self.wall_clock_s + session.elapsed().as_secs_f64(),

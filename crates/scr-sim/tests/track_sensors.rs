@@ -114,7 +114,8 @@ fn grid_readings_match_the_capture() {
         30.0, 45.0, 60.0, 75.0, 90.0,
     ];
     let default: Vec<f64> = (0..19).map(|k| -90.0 + 10.0 * k as f64).collect();
-    // First message of session 1 (custom angles) and of session 3 (default angles).
+    // First message of the capture's first recorded connection (custom angles) and of its
+    // third (default angles).
     let msgs: Vec<&str> = ident
         .lines()
         .filter(|l| l.contains("S>C") && l.contains("(angle "))
