@@ -56,6 +56,7 @@ pub fn lap_on<L: Link>(
             (None, Some(reason)) => Some(reason.to_string()),
             (None, None) => Some("unknown".to_owned()),
         },
+        driver: None,
     })
 }
 
@@ -69,6 +70,7 @@ pub fn bot_lap(track: &Track) -> LapResult {
         wall_contacts: report.wall_contacts as u32,
         off_track_s: report.off_track_s,
         dnf_reason: report.stopped,
+        driver: Some("reference bot".to_owned()),
     }
 }
 

@@ -3,7 +3,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
+
+use crate::saved_agent::Pick;
 
 /// How one agent's evaluation lap on one track went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -20,6 +23,72 @@ pub struct LapResult {
     pub off_track_s: f64,
     /// Why the lap was not finished (DNF), if it was not.
     pub dnf_reason: Option<String>,
+    /// Which of the run's agents drove, e.g. `best lap, episode 1,558` ([`driver`]);
+    /// `None` where it was not recorded (files written before the column existed).
+    #[serde(default)]
+    pub driver: Option<String>,
+}
+
+impl LapResult {
+    /// The same lap, naming the agent that drove it.
+    pub fn driven_by(mut self, driver: impl Into<String>) -> Self {
+        self.driver = Some(driver.into());
+        self
+    }
+}
+
+/// Names the agent `pick` reads from the run in `dir`, as the lap-time table shows it:
+/// `best lap, episode 1,558` (the run's fastest selection lap, [`crate::selection`]) or
+/// `last, episode 2,500` (the last agent; also what `Best` reads when no selection lap
+/// was finished, as [`crate::saved_agent::SavedAgent::open_pick`] does).
+pub fn driver(dir: &Path, pick: Pick) -> Result<String> {
+    if pick == Pick::Best
+        && let Some(best) = crate::selection::best_lap(dir)?
+    {
+        return Ok(format!(
+            "best lap, episode {}",
+            crate::plot::format_number(best.episode as f64, 0)
+        ));
+    }
+    let episodes = crate::episode_log::EpisodeLog::read(&dir.join("episodes.csv"))?.len();
+    Ok(format!(
+        "last, episode {}",
+        crate::plot::format_number(episodes as f64, 0)
+    ))
+}
+
+/// The one spelling of each reason a lap was not finished: the bot's races and older
+/// run directories wrote the elimination in other words (and with `;` for `,`).
+pub fn dnf_spelling(reason: &str) -> &str {
+    match reason {
+        "eliminated: too slow for the lap-time limit, or damaged"
+        | "eliminated: too slow for the lap-time limit; or damaged"
+        | "eliminated (lap-time limit or damage)" => ELIMINATED,
+        other => other,
+    }
+}
+
+/// How a lap ended when the server eliminated the car.
+pub const ELIMINATED: &str = "eliminated (lap-time limit or damage)";
+
+/// Seconds rounded to the millisecond, as lap times are timed (the files' precision).
+pub fn round_ms(seconds: f64) -> f64 {
+    (seconds * 1000.0).round() / 1000.0
+}
+
+/// Seconds rounded to the hundredth, for time spent off the track.
+pub fn round_cs(seconds: f64) -> f64 {
+    (seconds * 100.0).round() / 100.0
+}
+
+/// The row as written: times rounded, the DNF reason in its one spelling.
+fn tidy(r: &LapResult) -> LapResult {
+    LapResult {
+        lap_time_s: r.lap_time_s.map(round_ms),
+        off_track_s: round_cs(r.off_track_s),
+        dnf_reason: r.dnf_reason.as_deref().map(|d| dnf_spelling(d).to_owned()),
+        ..r.clone()
+    }
 }
 
 /// `m:ss.s`, as lap times are read.
@@ -28,13 +97,35 @@ pub fn format_lap_time(seconds: f64) -> String {
     format!("{}:{:02}.{}", tenths / 600, (tenths / 10) % 60, tenths % 10)
 }
 
-/// The Markdown table: a row per track, a column per agent, `*` for wall contact, like Table 5.
+/// The Markdown table: a row per track, a column per agent, `*` for wall contact, like
+/// Table 5. When the results name their drivers, the first row says which agent of each
+/// run drove (its pick and episode); the footnote on `*` appears when a cell has one.
 pub fn markdown_table(results: &[LapResult]) -> String {
     let agents = unique(results.iter().map(|r| r.agent.as_str()));
     let tracks = unique(results.iter().map(|r| r.track.as_str()));
     let mut out = String::new();
     let _ = writeln!(out, "| Track | {} |", agents.join(" | "));
     let _ = writeln!(out, "| --- |{}", " --- |".repeat(agents.len()));
+    if results.iter().any(|r| r.driver.is_some()) {
+        let drivers: Vec<String> = agents
+            .iter()
+            .map(|agent| {
+                let named = unique(
+                    results
+                        .iter()
+                        .filter(|r| &r.agent == agent)
+                        .filter_map(|r| r.driver.as_deref()),
+                );
+                if named.is_empty() {
+                    "–".to_owned()
+                } else {
+                    named.join("; ")
+                }
+            })
+            .collect();
+        let _ = writeln!(out, "| *driver* | {} |", drivers.join(" | "));
+    }
+    let mut walls = false;
     for track in &tracks {
         let cells: Vec<String> = agents
             .iter()
@@ -45,28 +136,37 @@ pub fn markdown_table(results: &[LapResult]) -> String {
                 {
                     None => "–".to_owned(),
                     Some(r) => match r.lap_time_s {
-                        Some(t) => format!(
-                            "{}{}",
-                            format_lap_time(t),
-                            if r.wall_contacts > 0 { "*" } else { "" }
+                        Some(t) => {
+                            walls |= r.wall_contacts > 0;
+                            format!(
+                                "{}{}",
+                                format_lap_time(t),
+                                if r.wall_contacts > 0 { "*" } else { "" }
+                            )
+                        }
+                        None => format!(
+                            "DNF ({})",
+                            dnf_spelling(r.dnf_reason.as_deref().unwrap_or("unknown"))
                         ),
-                        None => format!("DNF ({})", r.dnf_reason.as_deref().unwrap_or("unknown")),
                     },
                 }
             })
             .collect();
         let _ = writeln!(out, "| {track} | {} |", cells.join(" | "));
     }
-    out.push_str("\n\\* the car touched a wall during the lap.\n");
+    if walls {
+        out.push_str("\n\\* the car touched a wall during the lap.\n");
+    }
     out
 }
 
-/// Writes `laptimes.md` and `laptimes.csv` into `dir`, atomically.
+/// Writes `laptimes.md` and `laptimes.csv` into `dir`, atomically. The CSV has lap times
+/// to the millisecond and time off the track to the hundredth of a second.
 pub fn write(dir: &Path, results: &[LapResult]) -> std::io::Result<()> {
     crate::atomic::write_atomic(&dir.join("laptimes.md"), markdown_table(results).as_bytes())?;
     let mut writer = csv::Writer::from_writer(Vec::new());
     for r in results {
-        writer.serialize(r).map_err(std::io::Error::other)?;
+        writer.serialize(tidy(r)).map_err(std::io::Error::other)?;
     }
     let bytes = writer.into_inner().map_err(|e| e.into_error())?;
     crate::atomic::write_atomic(&dir.join("laptimes.csv"), &bytes)
@@ -94,6 +194,7 @@ mod tests {
             wall_contacts: walls,
             off_track_s: 0.0,
             dnf_reason: lap.is_none().then(|| "stuck against a wall".into()),
+            driver: None,
         }
     }
 
@@ -115,13 +216,65 @@ mod tests {
         assert_eq!(lines[0], "| Track | ERL | Bot |");
         assert_eq!(lines[2], "| e-track-2 | 1:43.0 | 1:57.0* |");
         assert_eq!(lines[3], "| forza | DNF (stuck against a wall) | – |");
+        assert_eq!(
+            lines.last(),
+            Some(&"\\* the car touched a wall during the lap.")
+        );
+    }
+
+    #[test]
+    fn the_wall_footnote_needs_a_star_and_drivers_get_a_row() {
+        let mut dnf_with_walls = result("ERL", "forza", None, 3);
+        dnf_with_walls.dnf_reason =
+            Some("eliminated: too slow for the lap-time limit; or damaged".into());
+        let table = markdown_table(&[
+            result("ERL", "e-track-2", Some(103.0), 0).driven_by("best lap, episode 1,558"),
+            dnf_with_walls.driven_by("best lap, episode 1,558"),
+            result("Bot", "e-track-2", Some(117.0), 0).driven_by("reference bot"),
+        ]);
+        let lines: Vec<&str> = table.lines().collect();
+        assert_eq!(
+            lines[2],
+            "| *driver* | best lap, episode 1,558 | reference bot |"
+        );
+        // A DNF's wall contacts get no star, so no footnote; one spelling of the reason.
+        assert_eq!(lines[4], format!("| forza | DNF ({ELIMINATED}) | – |"));
+        assert!(!table.contains("touched a wall"), "{table}");
+    }
+
+    #[test]
+    fn csv_rounds_times_and_spells_reasons_one_way() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut lap = result("DDPG", "e-track-2", Some(188.030_000_000_1), 0);
+        lap.off_track_s = 7.458_000_000_000_002;
+        let mut dnf = result("Bot", "forza", None, 0);
+        dnf.dnf_reason = Some("eliminated (lap-time limit or damage)".into());
+        write(dir.path(), &[lap, dnf]).unwrap();
+        let text = std::fs::read_to_string(dir.path().join("laptimes.csv")).unwrap();
+        let rows: Vec<&str> = text.lines().collect();
+        assert_eq!(rows[1], "DDPG,e-track-2,188.03,0,7.46,,");
+        assert_eq!(rows[2], format!("Bot,forza,,0,0.0,{ELIMINATED},"));
+    }
+
+    #[test]
+    fn committed_lap_tables_without_a_driver_column_still_read() {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results/runs/ddpg-seed1/laptimes.csv");
+        let back: Vec<LapResult> = csv::Reader::from_path(&path)
+            .unwrap()
+            .deserialize()
+            .collect::<Result<_, _>>()
+            .unwrap();
+        assert_eq!(back.len(), 4);
+        assert!(back.iter().all(|r| r.driver.is_none()));
+        assert_eq!(back[2].lap_time_s, Some(176.122));
     }
 
     #[test]
     fn csv_round_trips() {
         let dir = tempfile::tempdir().unwrap();
         let rows = vec![
-            result("NEAT", "alpine-1", Some(255.5), 0),
+            result("NEAT", "alpine-1", Some(255.5), 0).driven_by("last, episode 2,500"),
             result("DDPG", "forza", None, 2),
         ];
         write(dir.path(), &rows).unwrap();

@@ -8,7 +8,6 @@
 //! recorded in `best.toml`, next to the learner's own best file (`best.ddpg`,
 //! `best-trained-genome.json`).
 
-use std::io::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
@@ -17,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
 use crate::evaluate::evaluation_lap;
-use crate::laptimes::LapResult;
+use crate::laptimes::{LapResult, dnf_spelling, round_cs, round_ms};
 use crate::policy::Policy;
 use crate::run_dir::RunDir;
 
@@ -49,36 +48,56 @@ pub fn best_lap(dir: &Path) -> Result<Option<BestLap>> {
     }
 }
 
+/// One row of `evaluations.csv`. Lap time and time off the track are rounded as in
+/// `laptimes.csv`; the DNF reason has its one spelling ([`crate::laptimes::dnf_spelling`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SelectionLap {
+    /// Training episodes done when the agent drove it.
+    pub episode: u64,
+    /// Lap time in seconds; `None` when the lap was not finished.
+    pub lap_time_s: Option<f64>,
+    /// Wall contacts during the lap.
+    pub wall_contacts: u32,
+    /// Simulated seconds off the track.
+    pub off_track_s: f64,
+    /// Why the lap was not finished, if it was not.
+    pub dnf_reason: Option<String>,
+}
+
+/// Every selection lap of the run in `dir`, in order; empty when it has no
+/// `evaluations.csv`. Reads the files of every version (older ones wrote `;` for `,` in
+/// the reasons; the reasons come back in their one spelling).
+pub fn selection_laps(dir: &Path) -> Result<Vec<SelectionLap>> {
+    let path = dir.join(EVALUATIONS);
+    let mut reader = match csv::Reader::from_path(&path) {
+        Ok(reader) => reader,
+        Err(e) => {
+            if let csv::ErrorKind::Io(io) = e.kind()
+                && io.kind() == std::io::ErrorKind::NotFound
+            {
+                return Ok(Vec::new());
+            }
+            return Err(e).with_context(|| format!("cannot read {}", path.display()));
+        }
+    };
+    reader
+        .deserialize::<SelectionLap>()
+        .map(|row| {
+            let mut row =
+                row.with_context(|| format!("{} is not a list of selection laps", path.display()))?;
+            row.dnf_reason = row.dnf_reason.map(|r| dnf_spelling(&r).to_owned());
+            Ok(row)
+        })
+        .collect()
+}
+
 /// The finished selection laps of the run in `dir`: (episodes done, lap time in seconds).
 /// Empty when the run has no `evaluations.csv`.
 pub fn finished_laps(dir: &Path) -> Result<Vec<(u64, f64)>> {
-    let path = dir.join(EVALUATIONS);
-    let text = match std::fs::read_to_string(&path) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
-    };
-    let mut laps = Vec::new();
-    for (n, line) in text.lines().enumerate().skip(1) {
-        let mut fields = line.split(',');
-        let bad = || {
-            format!(
-                "{} line {}: {line:?} is not a selection lap",
-                path.display(),
-                n + 1
-            )
-        };
-        let episode = fields
-            .next()
-            .and_then(|f| f.parse().ok())
-            .with_context(bad)?;
-        match fields.next() {
-            Some("") => {}
-            Some(t) => laps.push((episode, t.parse().ok().with_context(bad)?)),
-            None => anyhow::bail!(bad()),
-        }
-    }
-    Ok(laps)
+    Ok(selection_laps(dir)?
+        .into_iter()
+        .filter_map(|lap| Some((lap.episode, lap.lap_time_s?)))
+        .collect())
 }
 
 /// Drives `policy` for one lap from the grid of `track`, logs the lap as done after
@@ -110,26 +129,28 @@ pub fn selection_lap(
 fn append(dir: &RunDir, episode: u64, lap: &LapResult) -> Result<()> {
     let path = dir.file(EVALUATIONS);
     let fresh = !path.exists();
-    let mut file = std::fs::OpenOptions::new()
+    let file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
         .open(&path)
         .with_context(|| format!("cannot open {}", path.display()))?;
-    if fresh {
-        writeln!(
-            file,
-            "episode,lap_time_s,wall_contacts,off_track_s,dnf_reason"
-        )?;
-    }
-    writeln!(
-        file,
-        "{episode},{},{},{},{}",
-        lap.lap_time_s.map(|t| t.to_string()).unwrap_or_default(),
-        lap.wall_contacts,
-        lap.off_track_s,
-        lap.dnf_reason.as_deref().unwrap_or("").replace(',', ";"),
-    )
-    .with_context(|| format!("cannot write {}", path.display()))?;
+    let mut writer = csv::WriterBuilder::new()
+        .has_headers(fresh)
+        .from_writer(file);
+    let row = SelectionLap {
+        episode,
+        lap_time_s: lap.lap_time_s.map(round_ms),
+        wall_contacts: lap.wall_contacts,
+        off_track_s: round_cs(lap.off_track_s),
+        dnf_reason: lap
+            .dnf_reason
+            .as_deref()
+            .map(|r| dnf_spelling(r).to_owned()),
+    };
+    writer
+        .serialize(&row)
+        .and_then(|()| writer.flush().map_err(csv::Error::from))
+        .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }
 
@@ -178,7 +199,52 @@ mod tests {
         let log = std::fs::read_to_string(dir.file(EVALUATIONS)).unwrap();
         let rows: Vec<&str> = log.lines().collect();
         assert_eq!(rows.len(), 5, "{log}");
+        assert_eq!(
+            rows[0],
+            "episode,lap_time_s,wall_contacts,off_track_s,dnf_reason"
+        );
         assert!(rows[2].starts_with("100,,") && rows[2].len() > "100,,0,0,".len());
         assert!(rows[3].starts_with(&format!("150,{}", best.lap_time_s)));
+        let laps = selection_laps(dir.path()).unwrap();
+        assert_eq!(laps.len(), 4);
+        assert_eq!(laps[1].lap_time_s, None);
+        assert!(laps[1].dnf_reason.is_some());
+    }
+
+    /// Every committed run's `evaluations.csv` reads back, with the elimination spelt one
+    /// way although the files spell it two ways (quoted with `,`, and with `;`).
+    #[test]
+    fn committed_evaluation_logs_read_back() {
+        let runs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results/runs");
+        let mut reasons = std::collections::BTreeSet::new();
+        let mut files = 0;
+        for entry in std::fs::read_dir(&runs).unwrap() {
+            let dir = entry.unwrap().path();
+            if !dir.join(EVALUATIONS).exists() {
+                continue;
+            }
+            files += 1;
+            let laps = selection_laps(&dir).unwrap();
+            assert!(!laps.is_empty(), "{dir:?}");
+            reasons.extend(laps.into_iter().filter_map(|l| l.dnf_reason));
+        }
+        assert!(files >= 10, "{files} run directories with selection laps");
+        let eliminated: Vec<&String> = reasons
+            .iter()
+            .filter(|r| r.contains("eliminated"))
+            .collect();
+        assert_eq!(eliminated, [crate::laptimes::ELIMINATED], "{reasons:?}");
+    }
+
+    #[test]
+    fn a_broken_evaluation_log_names_its_file() {
+        let tmp = tempfile::tempdir().unwrap();
+        std::fs::write(
+            tmp.path().join(EVALUATIONS),
+            "episode,lap_time_s,wall_contacts,off_track_s,dnf_reason\nfifty,,0,0,\n",
+        )
+        .unwrap();
+        let err = format!("{:#}", finished_laps(tmp.path()).unwrap_err());
+        assert!(err.contains("evaluations.csv"), "{err}");
     }
 }
