@@ -1,56 +1,71 @@
-//! Every step of a saved agent's lap from the grid, as CSV: where it was, how fast, how it
-//! sat on the road and what it did, to see where and why a lap ends.
+//! One lap of a saved agent from the grid, step by step: where it was, how fast, how it
+//! sat on the road and what it did, as CSV (stdout, or `--csv FILE`), and with `--png
+//! FILE` as a driving picture: the track map with the path coloured by speed, braking and
+//! throttle marked, and position across the road, speed and pedal along the lap, beside
+//! the reference bot's lap with `--bot`.
 //!
-//! `cargo run --release --example lap_trace -- RUN [TRACK] [--last]` (TRACK: e-track-2)
+//! `cargo run --release --example lap_trace -- docs/results/runs/erl-seed1 e-track-2 --png erl-vs-bot.png --bot`
+
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use clap::Parser;
+use erl_racing::laptimes;
 use erl_racing::saved_agent::{Pick, SavedAgent};
-use scr_env::{EnvConfig, RacingEnv, SimLink, Starts};
+use erl_racing::trace::{draw, record_bot_lap, record_lap, write_csv, write_csv_to};
 use scr_sim::track::Track;
-use scr_sim::world::SimConfig;
+
+/// Records one lap of a trained agent (a run directory) on a built-in track, as CSV and,
+/// with --png, as a picture.
+#[derive(Parser)]
+struct Args {
+    /// The run directory whose agent drives (e.g. docs/results/runs/erl-seed1).
+    run: PathBuf,
+    /// Built-in track to drive.
+    #[arg(default_value = "e-track-2")]
+    track: String,
+    /// Drive the run's last agent instead of its best (fastest selection lap).
+    #[arg(long)]
+    last: bool,
+    /// Write the CSV to this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Draw the lap as a PNG into this file.
+    #[arg(long, value_name = "FILE")]
+    png: Option<PathBuf>,
+    /// Also record the reference bot's lap and draw it beside the agent's (with --png).
+    #[arg(long)]
+    bot: bool,
+}
 
 fn main() -> Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let run = args
-        .first()
-        .context("usage: lap_trace RUN [TRACK] [--last]")?;
-    let pick = if args.iter().any(|a| a == "--last") {
-        Pick::Last
-    } else {
-        Pick::Best
-    };
-    let track = args
-        .iter()
-        .skip(1)
-        .find(|a| *a != "--last")
-        .map_or("e-track-2", |s| s);
-    let mut policy = SavedAgent::open_pick(run.as_ref(), pick)?.policy()?;
-    let link = SimLink::new(
-        Track::builtin(track)?,
-        SimConfig::default(),
-        Starts::Configured,
+    let args = Args::parse();
+    let pick = if args.last { Pick::Last } else { Pick::Best };
+    let track = Track::builtin(&args.track)?;
+    let agent = SavedAgent::open_pick(&args.run, pick)?;
+    let driver = format!("{} ({})", agent.label(), laptimes::driver(&args.run, pick)?);
+    let mut policy = agent.policy()?;
+    let trace = record_lap(&driver, &track, policy.as_mut())
+        .with_context(|| format!("the lap of {}", args.run.display()))?;
+    eprintln!(
+        "{}: {} after {} steps",
+        trace.driver,
+        trace
+            .lap_time_s
+            .map_or(trace.ended.clone(), laptimes::format_lap_time),
+        trace.rows.len()
     );
-    let mut env = RacingEnv::new(link, EnvConfig::evaluation_lap())?;
-    let mut obs = env.reset(0)?;
-    println!("lap_time_s,dist_from_start_m,speed_x_kmh,angle_rad,track_pos,steer,throttle_brake");
-    loop {
-        let action = policy.act(&obs);
-        let step = env.step(action)?;
-        let f = &step.info.frame;
-        println!(
-            "{:.2},{:.1},{:.1},{:.3},{:.3},{:.2},{:.2}",
-            f.cur_lap_time,
-            f.dist_from_start,
-            f.speed_x,
-            f.angle,
-            f.track_pos,
-            action[0],
-            action[1]
-        );
-        if let Some(stats) = step.info.episode {
-            eprintln!("ended: {:?} after {} steps", stats.end_reason, stats.steps);
-            return Ok(());
-        }
-        obs = step.observation;
+    match &args.csv {
+        Some(path) => write_csv(path, &trace)?,
+        None => write_csv_to(std::io::stdout().lock(), &trace)?,
     }
+    if let Some(png) = &args.png {
+        let mut traces = vec![trace];
+        if args.bot {
+            traces.push(record_bot_lap(&track));
+        }
+        draw(png, &track, &traces)?;
+        eprintln!("wrote {}", png.display());
+    }
+    Ok(())
 }

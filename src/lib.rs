@@ -14,7 +14,8 @@
 //! - [`drawing`]: genome drawings as DOT, and SVG/PNG where Graphviz is installed.
 //! - [`link`]: where a run drives (`embedded` or `udp://HOST:PORT`).
 //! - [`racing_task`]: the racing environment as the learners' environment trait.
-//! - [`progress`]: the progress bar.
+//! - [`progress`]: the progress bar, a stage at a time.
+//! - [`trace`]: one lap step by step, as CSV and as a driving picture.
 //! - [`drive`]: the reference bot's races (`erl-racing drive`).
 //! - [`atomic`]: writes that must not be lost.
 
@@ -34,4 +35,5 @@ pub mod run;
 pub mod run_dir;
 pub mod saved_agent;
 pub mod selection;
+pub mod trace;
 pub mod train;
