@@ -299,6 +299,7 @@ mod tests {
             wall_contacts: 0,
             off_track_s: 0.0,
             dnf_reason: t.is_none().then(|| "stuck off the track".into()),
+            driver: None,
         }
     }
 
