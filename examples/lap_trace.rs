@@ -8,11 +8,11 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Parser;
 use erl_racing::laptimes;
-use erl_racing::saved_agent::{Pick, SavedAgent};
-use erl_racing::trace::{draw, record_bot_lap, record_lap, write_csv, write_csv_to};
+use erl_racing::saved_agent::Pick;
+use erl_racing::trace::{draw, record_agent_lap, record_bot_lap, write_csv, write_csv_to};
 use scr_sim::track::Track;
 
 /// Records one lap of a trained agent (a run directory) on a built-in track, as CSV and,
@@ -42,11 +42,7 @@ fn main() -> Result<()> {
     let args = Args::parse();
     let pick = if args.last { Pick::Last } else { Pick::Best };
     let track = Track::builtin(&args.track)?;
-    let agent = SavedAgent::open_pick(&args.run, pick)?;
-    let driver = format!("{} ({})", agent.label(), laptimes::driver(&args.run, pick)?);
-    let mut policy = agent.policy()?;
-    let trace = record_lap(&driver, &track, policy.as_mut())
-        .with_context(|| format!("the lap of {}", args.run.display()))?;
+    let trace = record_agent_lap(&args.run, &track, pick)?;
     eprintln!(
         "{}: {} after {} steps",
         trace.driver,

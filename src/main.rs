@@ -64,6 +64,23 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         jobs: usize,
     },
+    /// Draw one lap from the grid of a saved agent beside the reference bot's: the track
+    /// map with each path coloured by speed, braking and throttle marked, and position
+    /// across the road, speed and pedal along the lap (PNG), plus every step as CSV.
+    Trace {
+        /// The run directory (e.g. docs/results/runs/erl-seed1).
+        #[arg(long)]
+        agent: PathBuf,
+        /// Built-in track to drive.
+        #[arg(long, default_value = "e-track-2")]
+        track: String,
+        /// Drive the run's last agent instead of its best (fastest selection lap).
+        #[arg(long)]
+        last: bool,
+        /// The picture (default: <agent>/trace-<track>.png); the CSV goes beside it.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Drive the agent saved in a run directory: one lap of each thesis track on the
     /// embedded simulator, or one lap on an SCR server (real TORCS) with --link.
     Eval {
@@ -191,6 +208,27 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Compare { run, .. } => {
             print!("{}", markdown_table(&run::compare(&run)?));
+            Ok(())
+        }
+        Command::Trace {
+            agent,
+            track,
+            last,
+            out,
+        } => {
+            let pick = if last { Pick::Last } else { Pick::Best };
+            let map = Track::builtin(&track)?;
+            let lap = erl_racing::trace::record_agent_lap(&agent, &map, pick)?;
+            let bot = erl_racing::trace::record_bot_lap(&map);
+            let png = out.unwrap_or_else(|| agent.join(format!("trace-{track}.png")));
+            let csv = png.with_extension("csv");
+            erl_racing::trace::write_csv(&csv, &lap)?;
+            erl_racing::trace::draw(&png, &map, &[lap.clone(), bot.clone()])?;
+            for t in [&lap, &bot] {
+                let time = t.lap_time_s.map_or(t.ended.clone(), format_lap_time);
+                println!("{}: {time}", t.driver);
+            }
+            println!("wrote {} and {}", png.display(), csv.display());
             Ok(())
         }
         Command::Eval {

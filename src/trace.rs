@@ -771,3 +771,18 @@ mod tests {
         ));
     }
 }
+
+/// The lap from the grid of `track` driven by the agent `pick` names in the run `run`,
+/// named as the picture shows it (`ERL (best lap, episode 1,558)`).
+pub fn record_agent_lap(
+    run: &Path,
+    track: &Track,
+    pick: crate::saved_agent::Pick,
+) -> anyhow::Result<LapTrace> {
+    use anyhow::Context as _;
+    let agent = crate::saved_agent::SavedAgent::open_pick(run, pick)?;
+    let driver = format!("{} ({})", agent.label(), crate::laptimes::driver(run, pick)?);
+    let mut policy = agent.policy()?;
+    record_lap(&driver, track, policy.as_mut())
+        .with_context(|| format!("the lap of {}", run.display()))
+}
