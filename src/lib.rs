@@ -13,6 +13,7 @@
 //! - [`genome_file`]: genomes as JSON files (`best-genome.json`).
 //! - [`drawing`]: genome drawings as DOT, and SVG/PNG where Graphviz is installed.
 //! - [`link`]: where a run drives (`embedded` or `udp://HOST:PORT`).
+//! - [`server_pool`]: several SCR servers, one persistent client each, for NEAT.
 //! - [`racing_task`]: the racing environment as the learners' environment trait.
 //! - [`progress`]: the progress bar.
 //! - [`drive`]: the reference bot's races (`erl-racing drive`).
@@ -34,4 +35,5 @@ pub mod run;
 pub mod run_dir;
 pub mod saved_agent;
 pub mod selection;
+pub mod server_pool;
 pub mod train;

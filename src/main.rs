@@ -92,8 +92,17 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         laps: u32,
     },
-    /// Run an SCR-compatible UDP server on 127.0.0.1 that any SCR client can race on.
+    /// Run an SCR-compatible UDP server that any SCR client can race on. Each port
+    /// listens only to the client that identified; a silent client loses its race to
+    /// the next one (docs/torcs.md).
     Serve {
+        /// Local address to listen on (0.0.0.0 or the host's address serves other hosts).
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+        /// End the race of a client silent this long, in s, and wait for the next client
+        /// (0: never, as scr_server).
+        #[arg(long, default_value_t = 10.0)]
+        silence_s: f64,
         /// Built-in track name or TORCS track XML file.
         #[arg(long, default_value = "e-track-2")]
         track: String,
@@ -116,7 +125,8 @@ enum Command {
         /// Start at a seeded random position instead of the grid.
         #[arg(long)]
         random_start_seed: Option<u64>,
-        /// Print what scr_server prints (waiting, timeouts, laps).
+        /// Print what scr_server prints (waiting, timeouts, laps), and each race's counts
+        /// of datagrams dropped from other addresses.
         #[arg(long, short)]
         verbose: bool,
     },
@@ -236,6 +246,8 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Serve {
+            bind,
+            silence_s,
             track,
             port,
             clients,
@@ -247,7 +259,12 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let track = load_track(&track)?;
             let start = random_start_seed.map_or(Start::Grid, |seed| Start::Random { seed });
+            if !(silence_s.is_finite() && silence_s >= 0.0) {
+                bail!("--silence-s must be a number of seconds ≥ 0, not {silence_s}");
+            }
             let options = ServerOptions {
+                address: bind,
+                silence_limit: (silence_s > 0.0).then(|| Duration::from_secs_f64(silence_s)),
                 clients,
                 timeout: Duration::from_millis(timeout_ms),
                 real_time,
@@ -263,11 +280,18 @@ fn run(cli: Cli) -> Result<()> {
             let server =
                 Server::bind(track, port, options).context("cannot start the SCR server")?;
             eprintln!(
-                "serving {name} on 127.0.0.1 ports {:?}; Ctrl-C to stop",
+                "serving {name} on {bind} ports {:?}; Ctrl-C to stop",
                 server.ports()
             );
             let sessions = server.run().context("the SCR server stopped")?;
-            eprintln!("{} session(s) ended", sessions.len());
+            for session in &sessions {
+                let c = session.counts;
+                eprintln!(
+                    "port {}: {} races, {} ticks, {} timeouts, {} foreign datagrams dropped, \
+                     {} races of silent clients ended",
+                    c.port, c.races, c.ticks, c.timeouts, c.foreign, c.abandoned
+                );
+            }
             Ok(())
         }
         Command::ImportTrack { xml } => {

@@ -17,6 +17,7 @@ use crate::plot::{Curve, learning_curves};
 use crate::progress::TrainingProgress;
 use crate::run_dir::RunDir;
 use crate::saved_agent::{Pick, SavedAgent, run_label};
+use crate::server_pool::set_links;
 use crate::train::ddpg::DdpgExperiment;
 use crate::train::erl::ErlExperiment;
 use crate::train::iterative::IterativeExperiment;
@@ -38,10 +39,24 @@ pub struct RunArgs {
     #[arg(long)]
     pub resume: bool,
     /// Train against an SCR server (`udp://HOST:PORT`: real TORCS with scr_server, or
-    /// `erl-racing serve`) instead of the embedded simulator; episodes then run one at a
-    /// time, from the server's own track and start.
-    #[arg(long, default_value = "embedded")]
-    pub link: LinkSpec,
+    /// `erl-racing serve`) instead of the embedded simulator, from the server's own track
+    /// and start. Repeat for a pool of servers: NEAT races one genome per server at a
+    /// time; DDPG uses the first (docs/torcs.md). Default: embedded.
+    #[arg(long)]
+    pub link: Vec<LinkSpec>,
+    /// The track: the embedded simulator's (default e-track-2), or the one the SCR
+    /// server races, which the run records (required with --link udp://…).
+    #[arg(long)]
+    pub track: Option<String>,
+    /// Start each SCR server's process with this command line (e.g. `"torcs -r
+    /// ~/races/race-{port}.xml -nofuel"`; `{port}` is the server's port), and start it
+    /// again when it exited (docs/torcs.md).
+    #[arg(long, requires = "link")]
+    pub torcs_command: Option<String>,
+    /// With --torcs-command: also start a fresh process every N episodes (TORCS grows
+    /// with every restart; gym_torcs relaunches every few episodes).
+    #[arg(long, requires = "torcs_command")]
+    pub torcs_relaunch_every: Option<u32>,
     /// Log a line every 50 episodes instead of drawing a progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -58,7 +73,10 @@ impl RunArgs {
             seed,
             out: None,
             resume: false,
-            link: LinkSpec::Embedded,
+            link: Vec::new(),
+            track: None,
+            torcs_command: None,
+            torcs_relaunch_every: None,
             quiet: false,
             bars: MultiProgress::new(),
         }
@@ -94,42 +112,42 @@ pub struct Trained {
 pub fn neat(args: &RunArgs) -> Result<Trained> {
     let mut wanted = NeatExperiment::thesis(args.seed);
     wanted.experiment.episodes = args.episodes;
-    wanted.experiment.link = args.link.clone();
+    set_links(&mut wanted.experiment, args)?;
     let (mut dir, exp) = RunDir::open(args.dir("neat"), "neat", args.seed, wanted, args.resume)?;
     let mut progress = args.progress("NEAT", exp.experiment.episodes, &dir)?;
     crate::train::neat::train(&dir, &exp, |row| progress.episode(row))?;
     progress.finish();
-    finish(&mut dir)
+    finish(&mut dir, &exp.experiment.track)
 }
 
 /// Trains DDPG (Appendix B) and evaluates its actor, acting without exploration.
 pub fn ddpg(args: &RunArgs) -> Result<Trained> {
     let mut wanted = DdpgExperiment::thesis(args.seed);
     wanted.experiment.episodes = args.episodes;
-    wanted.experiment.link = args.link.clone();
+    set_links(&mut wanted.experiment, args)?;
     let (mut dir, exp) = RunDir::open(args.dir("ddpg"), "ddpg", args.seed, wanted, args.resume)?;
     let mut progress = args.progress("DDPG", exp.experiment.episodes, &dir)?;
     crate::train::ddpg::train(&dir, &exp, |row| progress.episode(row))?;
     progress.finish();
-    finish(&mut dir)
+    finish(&mut dir, &exp.experiment.track)
 }
 
 /// Trains sequential ERL (Appendix C NEAT, conversion, Appendix B DDPG) and evaluates
 /// the trained actor.
 pub fn erl(args: &RunArgs) -> Result<Trained> {
     let mut wanted = ErlExperiment::thesis(args.seed).with_episodes(args.episodes)?;
-    wanted.experiment.link = args.link.clone();
+    set_links(&mut wanted.experiment, args)?;
     let (mut dir, exp) = RunDir::open(args.dir("erl"), "erl", args.seed, wanted, args.resume)?;
     let mut progress = args.progress("ERL", exp.experiment.episodes, &dir)?;
     crate::train::erl::train(&dir, &exp, |row| progress.episode(row))?;
     progress.finish();
-    finish(&mut dir)
+    finish(&mut dir, &exp.experiment.track)
 }
 
 /// Trains iterative ERL (three rounds of NEAT → DDPG) and evaluates the last actor.
 pub fn erl_iterative(args: &RunArgs) -> Result<Trained> {
     let mut wanted = IterativeExperiment::thesis(args.seed).with_episodes(args.episodes);
-    wanted.experiment.link = args.link.clone();
+    set_links(&mut wanted.experiment, args)?;
     let (mut dir, exp) = RunDir::open(
         args.dir("erl-iterative"),
         "erl-iterative",
@@ -140,7 +158,7 @@ pub fn erl_iterative(args: &RunArgs) -> Result<Trained> {
     let mut progress = args.progress("ERL-i", exp.experiment.episodes, &dir)?;
     crate::train::iterative::train(&dir, &exp, |row| progress.episode(row))?;
     progress.finish();
-    finish(&mut dir)
+    finish(&mut dir, &exp.experiment.track)
 }
 
 /// Evaluates the agent `pick` names of the run in `run`: on the embedded simulator, one
@@ -199,14 +217,15 @@ pub fn curve(label: &str, rows: &[EpisodeRecord]) -> Curve {
     }
 }
 
-fn finish(dir: &mut RunDir) -> Result<Trained> {
+/// Evaluates the run in `dir`, trained on `track`, and writes its lap times and curve.
+fn finish(dir: &mut RunDir, track: &str) -> Result<Trained> {
     let laps = evaluate_run(dir.path(), Pick::Best, &LinkSpec::Embedded, "")?;
     laptimes::write(dir.path(), &laps)
         .with_context(|| format!("cannot write the lap times in {}", dir.path().display()))?;
     let label = run_label(dir.path())?;
     learning_curves(
         &dir.file("learning-curve.png"),
-        &format!("{label} on e-track-2"),
+        &format!("{label} on {track}"),
         &[run_curve(&label, dir.path())?],
     )
     .map_err(|e| anyhow::anyhow!("cannot draw the learning curve: {e}"))?;

@@ -17,7 +17,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use scr_env::{
-    EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, Starts, UdpConfig, UdpLink,
+    EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, Starts, UdpConfig,
 };
 use scr_sim::track::Track;
 use scr_sim::world::SimConfig;
@@ -40,6 +40,13 @@ pub struct Experiment {
     /// Where the car drives: the embedded simulator, or an SCR server over UDP.
     #[serde(default)]
     pub link: LinkSpec,
+    /// More SCR servers beside `link`, for NEAT to race genomes on in parallel
+    /// ([`crate::server_pool`]); every other learner uses `link` alone.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pool: Vec<LinkSpec>,
+    /// Starts (and restarts) the process behind each SCR server (`--torcs-command`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torcs: Option<crate::server_pool::TorcsCommand>,
     /// The task: observation, reward, termination (thesis §3.6–3.8, §4.2).
     pub env: EnvConfig,
 }
@@ -52,6 +59,8 @@ impl Experiment {
             episodes: 2500,
             seed,
             link: LinkSpec::Embedded,
+            pool: Vec::new(),
+            torcs: None,
             env: EnvConfig::thesis(),
         }
     }
@@ -64,9 +73,19 @@ impl Experiment {
                 let track = Track::builtin(&self.track)?;
                 Box::new(SimLink::new(track, SimConfig::default(), Starts::Random))
             }
-            LinkSpec::Udp(host_port) => Box::new(UdpLink::connect(udp_config(host_port)?)?),
+            LinkSpec::Udp(host_port) => Box::new(crate::server_pool::udp_link(
+                host_port,
+                self.torcs.as_ref(),
+            )?),
         };
         Ok(RacingEnv::new(link, self.env.clone())?)
+    }
+
+    /// `link` and then the servers of `pool`.
+    pub fn links(&self) -> Vec<LinkSpec> {
+        std::iter::once(self.link.clone())
+            .chain(self.pool.iter().cloned())
+            .collect()
     }
 
     /// Whether episodes may run at once, each on its own simulator (a server has one car).
