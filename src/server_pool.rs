@@ -77,8 +77,7 @@ impl ServerPool {
         episode: impl Fn(usize, &mut ServerEnv) -> Result<T> + Sync,
     ) -> Vec<Result<T>> {
         let next = AtomicUsize::new(0);
-        let results: Mutex<Vec<Option<Result<T>>>> =
-            Mutex::new((0..count).map(|_| None).collect());
+        let results: Mutex<Vec<Option<Result<T>>>> = Mutex::new((0..count).map(|_| None).collect());
         std::thread::scope(|scope| {
             for env in &self.envs {
                 let (next, results, episode) = (&next, &results, &episode);
@@ -103,7 +102,9 @@ impl ServerPool {
             .into_inner()
             .unwrap_or_else(PoisonError::into_inner)
             .into_iter()
-            .map(|r| r.unwrap_or_else(|| Err(anyhow!("not raced: every server of the pool failed"))))
+            .map(|r| {
+                r.unwrap_or_else(|| Err(anyhow!("not raced: every server of the pool failed")))
+            })
             .collect()
     }
 }
@@ -125,7 +126,8 @@ pub fn udp_link(host_port: &str, torcs: Option<&TorcsCommand>) -> Result<UdpLink
     let link = UdpLink::connect(config)?;
     Ok(match torcs {
         Some(torcs) => link.with_launcher(
-            TorcsLauncher::from_command_line(&torcs.line, port)?.relaunch_every(torcs.relaunch_every),
+            TorcsLauncher::from_command_line(&torcs.line, port)?
+                .relaunch_every(torcs.relaunch_every),
         ),
         None => link,
     })
@@ -179,13 +181,22 @@ mod tests {
         assert!(err.to_string().contains("given twice"), "{err}");
         let err = ServerPool::connect(&[udp(3001), LinkSpec::Embedded], &config, None).unwrap_err();
         assert!(err.to_string().contains("embedded"), "{err}");
-        assert_eq!(ServerPool::connect(&[udp(3001), udp(3002)], &config, None).unwrap().len(), 2);
+        assert_eq!(
+            ServerPool::connect(&[udp(3001), udp(3002)], &config, None)
+                .unwrap()
+                .len(),
+            2
+        );
     }
 
     #[test]
     fn results_come_back_in_order_whichever_server_ran_them() {
-        let pool = ServerPool::connect(&[udp(3001), udp(3002), udp(3003)], &EnvConfig::thesis(), None)
-            .unwrap();
+        let pool = ServerPool::connect(
+            &[udp(3001), udp(3002), udp(3003)],
+            &EnvConfig::thesis(),
+            None,
+        )
+        .unwrap();
         let results = pool.run(10, |i, _env| {
             std::thread::sleep(std::time::Duration::from_millis((10 - i as u64) * 2));
             Ok(i * i)
@@ -196,7 +207,8 @@ mod tests {
 
     #[test]
     fn a_failing_server_leaves_the_rest_to_the_others() {
-        let pool = ServerPool::connect(&[udp(3001), udp(3002)], &EnvConfig::thesis(), None).unwrap();
+        let pool =
+            ServerPool::connect(&[udp(3001), udp(3002)], &EnvConfig::thesis(), None).unwrap();
         let bad = pool.envs[0].lock().unwrap().link().local_addr().unwrap();
         let failed = std::sync::atomic::AtomicBool::new(false);
         let results = pool.run(8, |i, env| {
@@ -227,6 +239,9 @@ mod tests {
         assert!(err.to_string().contains("mixed"), "{err}");
         let mut exp = Experiment::thesis(1);
         choose_links(&mut exp, &[], None).unwrap();
-        assert_eq!((exp.track.as_str(), exp.links()), ("e-track-2", vec![LinkSpec::Embedded]));
+        assert_eq!(
+            (exp.track.as_str(), exp.links()),
+            ("e-track-2", vec![LinkSpec::Embedded])
+        );
     }
 }

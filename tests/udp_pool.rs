@@ -31,7 +31,10 @@ fn serve(clients: usize) -> (Vec<LinkSpec>, ServerHandle, Serving) {
     (links, handle, std::thread::spawn(move || server.run()))
 }
 
-fn neat_over(links: &[LinkSpec], path: &std::path::Path) -> Vec<erl_racing::episode_log::EpisodeRecord> {
+fn neat_over(
+    links: &[LinkSpec],
+    path: &std::path::Path,
+) -> Vec<erl_racing::episode_log::EpisodeRecord> {
     let mut exp = NeatExperiment::thesis(5);
     exp.experiment.episodes = 60;
     exp.experiment.env.termination.max_steps = Some(150);
@@ -70,7 +73,10 @@ fn two_links_to_a_two_client_server_share_each_generation_and_change_no_result()
     assert_eq!(pooled.len(), 60);
     let races: Vec<u64> = reports.iter().map(|r| r.counts.races).collect();
     assert_eq!(races.iter().sum::<u64>(), 60, "{races:?}");
-    assert!(races.iter().all(|&r| r > 0), "both servers raced: {races:?}");
+    assert!(
+        races.iter().all(|&r| r > 0),
+        "both servers raced: {races:?}"
+    );
     assert!(reports.iter().all(|r| r.counts.foreign == 0), "{reports:?}");
 
     // Every server starts every race on the grid and ticks in lockstep, so which one
@@ -106,7 +112,15 @@ fn the_cli_trains_neat_against_erl_racing_serve_and_a_second_client_follows() {
     let link = format!("udp://127.0.0.1:{port}");
     let run = |out: &str| {
         std::process::Command::new(exe)
-            .args(["train", "neat", "--episodes", "30", "--quiet", "--track", "e-track-5"])
+            .args([
+                "train",
+                "neat",
+                "--episodes",
+                "30",
+                "--quiet",
+                "--track",
+                "e-track-5",
+            ])
             .args(["--link", &link, "--out"])
             .arg(tmp.path().join(out))
             .output()
@@ -140,7 +154,15 @@ fn the_cli_launches_its_server_with_torcs_command_and_relaunches_it() {
         .port();
     let tmp = tempfile::tempdir().unwrap();
     let out = std::process::Command::new(exe)
-        .args(["train", "neat", "--episodes", "30", "--quiet", "--track", "e-track-5"])
+        .args([
+            "train",
+            "neat",
+            "--episodes",
+            "30",
+            "--quiet",
+            "--track",
+            "e-track-5",
+        ])
         .args(["--link", &format!("udp://127.0.0.1:{port}")])
         .args([
             "--torcs-command",
@@ -152,7 +174,11 @@ fn the_cli_launches_its_server_with_torcs_command_and_relaunches_it() {
         .arg(tmp.path().join("run"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let rows = EpisodeLog::read(&tmp.path().join("run/episodes.csv")).unwrap();
     assert_eq!(rows.len(), 30);
     // The run is over, so is its server: the port is free again.

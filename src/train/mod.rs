@@ -16,9 +16,7 @@ pub mod neat;
 use std::time::Instant;
 
 use anyhow::Context;
-use scr_env::{
-    EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, Starts, UdpConfig,
-};
+use scr_env::{EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, Starts, UdpConfig};
 use scr_sim::track::Track;
 use scr_sim::world::SimConfig;
 use serde::{Deserialize, Serialize};

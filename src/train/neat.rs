@@ -169,7 +169,12 @@ fn race(
     k: u64,
 ) -> Result<scr_env::EpisodeStats> {
     let mut env = exp.experiment.make_env()?;
-    race_on(&mut env, genome, config, episode_seed(exp.experiment.seed, k))
+    race_on(
+        &mut env,
+        genome,
+        config,
+        episode_seed(exp.experiment.seed, k),
+    )
 }
 
 /// One episode of `genome` on `env`, started with `seed`.
