@@ -50,6 +50,12 @@ pub fn driver(dir: &Path, pick: Pick) -> Result<String> {
             crate::plot::format_number(best.episode as f64, 0)
         ));
     }
+    let neat = crate::run_dir::RunDir::read::<toml::Value>(dir)
+        .is_ok_and(|(manifest, _)| manifest.algorithm == "neat");
+    if neat {
+        // Without a finished selection lap NEAT's agent is its champion, not its last genome.
+        return Ok("champion (best training return)".to_owned());
+    }
     let episodes = crate::episode_log::EpisodeLog::read(&dir.join("episodes.csv"))?.len();
     Ok(format!(
         "last, episode {}",

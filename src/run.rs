@@ -165,21 +165,26 @@ pub fn evaluate_run(
 ) -> Result<Vec<LapResult>> {
     let agent = SavedAgent::open_pick(run, pick)?;
     let label = agent.label();
-    match link {
+    let driver = laptimes::driver(run, pick)?;
+    let laps: Vec<LapResult> = match link {
         LinkSpec::Embedded => THESIS_TRACKS
             .iter()
             .map(|name| {
                 let track = Track::builtin(name)?;
                 Ok(evaluation_lap(label, &track, agent.policy()?.as_mut())?)
             })
-            .collect(),
+            .collect::<Result<_>>()?,
         LinkSpec::Udp(host_port) => {
             let udp = UdpLink::connect(crate::train::udp_config(host_port)?)?;
             let lap = lap_on(label, track, udp, agent.policy()?.as_mut())
                 .with_context(|| format!("evaluation lap against {link}"))?;
-            Ok(vec![lap])
+            vec![lap]
         }
-    }
+    };
+    Ok(laps
+        .into_iter()
+        .map(|l| l.driven_by(driver.clone()))
+        .collect())
 }
 
 /// The curve of the run in `dir`: its `episodes.csv`, a mark where the phase changes and

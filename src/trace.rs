@@ -781,7 +781,11 @@ pub fn record_agent_lap(
 ) -> anyhow::Result<LapTrace> {
     use anyhow::Context as _;
     let agent = crate::saved_agent::SavedAgent::open_pick(run, pick)?;
-    let driver = format!("{} ({})", agent.label(), crate::laptimes::driver(run, pick)?);
+    let driver = format!(
+        "{} ({})",
+        agent.label(),
+        crate::laptimes::driver(run, pick)?
+    );
     let mut policy = agent.policy()?;
     record_lap(&driver, track, policy.as_mut())
         .with_context(|| format!("the lap of {}", run.display()))
