@@ -14,7 +14,7 @@ use crate::evaluate::{THESIS_TRACKS, bot_lap, evaluation_lap, lap_on};
 use crate::laptimes::{self, LapResult};
 use crate::link::LinkSpec;
 use crate::plot::{Curve, learning_curves};
-use crate::progress::TrainingProgress;
+use crate::progress::{Stage, TrainingProgress};
 use crate::run_dir::RunDir;
 use crate::saved_agent::{Pick, SavedAgent, run_label};
 use crate::task::TaskPreset;
@@ -130,7 +130,18 @@ pub fn erl(args: &RunArgs) -> Result<Trained> {
     wanted.experiment.set_task(args.task);
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("erl"), "erl", args.seed, wanted, args.resume)?;
-    let mut progress = args.progress("ERL", exp.experiment.episodes, &dir)?;
+    let neat_episodes = exp.neat_stage()?.experiment.episodes;
+    let stages = vec![
+        Stage::new("neat", "NEAT", neat_episodes),
+        Stage::new(
+            "ddpg",
+            "DDPG",
+            exp.experiment.episodes.saturating_sub(neat_episodes),
+        ),
+    ];
+    let mut progress = args
+        .progress("ERL", exp.experiment.episodes, &dir)?
+        .with_stages(stages);
     crate::train::erl::train(&dir, &exp, |row| progress.episode(row))?;
     progress.finish();
     finish(&mut dir)
