@@ -319,9 +319,10 @@ mod tests {
                 &[lap("ERL", "e-track-2", time), lap("ERL", "forza", None)],
             )
             .unwrap();
-            let mut evals = String::from("episode,lap_time_s\n");
+            let mut evals =
+                String::from("episode,lap_time_s,wall_contacts,off_track_s,dnf_reason\n");
             if let Some(e) = first {
-                writeln!(evals, "{e},{}", time.unwrap()).unwrap();
+                writeln!(evals, "{e},{},0,0.0,", time.unwrap()).unwrap();
             }
             std::fs::write(dir.join("evaluations.csv"), evals).unwrap();
             std::fs::write(

@@ -691,6 +691,25 @@ fn top_of(traces: &[LapTrace]) -> f64 {
     (top / 50.0).ceil() * 50.0 + 10.0
 }
 
+/// The lap from the grid of `track` driven by the agent `pick` names in the run `run`,
+/// named as the picture shows it (`ERL (best lap, episode 1,558)`).
+pub fn record_agent_lap(
+    run: &Path,
+    track: &Track,
+    pick: crate::saved_agent::Pick,
+) -> anyhow::Result<LapTrace> {
+    use anyhow::Context as _;
+    let agent = crate::saved_agent::SavedAgent::open_pick(run, pick)?;
+    let driver = format!(
+        "{} ({})",
+        agent.label(),
+        crate::laptimes::driver(run, pick)?
+    );
+    let mut policy = agent.policy()?;
+    record_lap(&driver, track, policy.as_mut())
+        .with_context(|| format!("the lap of {}", run.display()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -770,23 +789,4 @@ mod tests {
             "lap_time_s,dist_from_start_m,speed_x_kmh,angle_rad,track_pos,steer,throttle_brake\n"
         ));
     }
-}
-
-/// The lap from the grid of `track` driven by the agent `pick` names in the run `run`,
-/// named as the picture shows it (`ERL (best lap, episode 1,558)`).
-pub fn record_agent_lap(
-    run: &Path,
-    track: &Track,
-    pick: crate::saved_agent::Pick,
-) -> anyhow::Result<LapTrace> {
-    use anyhow::Context as _;
-    let agent = crate::saved_agent::SavedAgent::open_pick(run, pick)?;
-    let driver = format!(
-        "{} ({})",
-        agent.label(),
-        crate::laptimes::driver(run, pick)?
-    );
-    let mut policy = agent.policy()?;
-    record_lap(&driver, track, policy.as_mut())
-        .with_context(|| format!("the lap of {}", run.display()))
 }

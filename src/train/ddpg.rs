@@ -224,7 +224,7 @@ impl Checkpoints {
     /// Whether the stage checkpoints after `done` episodes, `since` steps after the last
     /// checkpoint and `total` steps in all.
     fn due(&self, done: u64, since: u64, total: u64) -> bool {
-        done % self.every == 0
+        done.is_multiple_of(self.every)
             || done == self.episodes
             || self.budget.is_some_and(|b| total >= b)
             || self.every_steps.is_some_and(|s| since >= s)

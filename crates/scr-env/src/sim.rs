@@ -44,7 +44,7 @@ impl Starts {
         match self {
             Starts::Random => false,
             Starts::Configured => true,
-            Starts::Mixed { grid_every } => seed % u64::from(grid_every.max(1)) == 0,
+            Starts::Mixed { grid_every } => seed.is_multiple_of(u64::from(grid_every.max(1))),
         }
     }
 }
