@@ -403,5 +403,24 @@ pub fn study(
         });
     }
     crate::study::write(&out, &rows)?;
+    // The learning curves of each learner's seeds as a mean and a band; a plot that fails
+    // is a warning, the aggregate is written already.
+    let mut learners: Vec<crate::plot::SeedCurves> = Vec::new();
+    for run in &runs {
+        let curve = run_curve(&run.learner, &run.dir)?;
+        match learners.iter_mut().find(|l| l.label == run.learner) {
+            Some(l) => l.seeds.push(curve.rewards),
+            None => learners.push(crate::plot::SeedCurves {
+                label: run.learner.clone(),
+                seeds: vec![curve.rewards],
+                marks: curve.marks,
+            }),
+        }
+    }
+    let path = out.join("learning-curves.png");
+    let title = format!("{} seeds, mean and range", seeds.len());
+    if let Err(e) = crate::plot::seed_bands(&path, &title, &learners, crate::plot::Band::MinMax) {
+        eprintln!("erl-racing: warning: cannot draw {}: {e}", path.display());
+    }
     Ok(rows)
 }
