@@ -48,10 +48,10 @@ pub struct TrainingProgress {
     stage: usize,
     /// Run episode at which the current stage started.
     stage_start: u64,
-    /// When this session first logged an episode of the current stage, and how many of the
+    /// When this process first logged an episode of the current stage, and how many of the
     /// stage's episodes were done then (the quiet lines' ETA).
     stage_clock: Option<(Instant, u64)>,
-    /// Run episodes done when this session started.
+    /// Run episodes done when this process started (a resume counts them as done).
     resumed_at: u64,
     best: f64,
     quiet_every: u64,
@@ -124,7 +124,7 @@ impl TrainingProgress {
             bar.set_prefix(prefix);
             bar.set_length(length);
             bar.set_position(done.saturating_sub(start).min(length));
-            // The episodes done before count as done, not as this session's pace.
+            // The episodes done before count as done, not as this process's pace.
             bar.reset_eta();
         }
     }
