@@ -500,25 +500,7 @@ mod tests {
     use crate::host::parameter_values as flat;
 
     fn trained_agent() -> Ddpg<MlpActor> {
-        let config = DdpgConfig {
-            hidden: [8, 8],
-            batch_size: 4,
-            learning_starts: 4,
-            ..DdpgConfig::thesis()
-        };
-        let mut agent = Ddpg::mlp(2, 1, config, &Device::flex());
-        for k in 0..8 {
-            let x = k as f32 / 8.0;
-            agent
-                .observe(&Transition {
-                    obs: &[x, -x],
-                    action: &[x],
-                    reward: x,
-                    next_obs: &[-x, x],
-                    terminated: false,
-                })
-                .unwrap();
-        }
+        let mut agent = filled_agent();
         for _ in 0..3 {
             agent.update().unwrap().unwrap();
         }
