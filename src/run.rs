@@ -101,6 +101,7 @@ pub struct Trained {
 pub fn neat(args: &RunArgs) -> Result<Trained> {
     let mut wanted = NeatExperiment::thesis(args.seed);
     wanted.experiment.set_task(args.task);
+    wanted.neat_ini = args.task.neat_ini(&wanted.neat_ini);
     wanted.experiment.episodes = args.episodes;
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("neat"), "neat", args.seed, wanted, args.resume)?;
@@ -128,6 +129,7 @@ pub fn ddpg(args: &RunArgs) -> Result<Trained> {
 pub fn erl(args: &RunArgs) -> Result<Trained> {
     let mut wanted = ErlExperiment::thesis(args.seed).with_episodes(args.episodes)?;
     wanted.experiment.set_task(args.task);
+    wanted.neat_ini = args.task.neat_ini(&wanted.neat_ini);
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(args.dir("erl"), "erl", args.seed, wanted, args.resume)?;
     let neat_episodes = exp.neat_stage()?.experiment.episodes;
@@ -151,6 +153,7 @@ pub fn erl(args: &RunArgs) -> Result<Trained> {
 pub fn erl_iterative(args: &RunArgs) -> Result<Trained> {
     let mut wanted = IterativeExperiment::thesis(args.seed).with_episodes(args.episodes);
     wanted.experiment.set_task(args.task);
+    wanted.neat_ini = args.task.neat_ini(&wanted.neat_ini);
     wanted.experiment.link = args.link.clone();
     let (mut dir, exp) = RunDir::open(
         args.dir("erl-iterative"),

@@ -8,7 +8,9 @@
 //!   episodes cannot hold, so episodes here last up to 8000 steps (160 s: a lap at
 //!   1.25× our bot's pace), one in four starts from the grid as the evaluation lap does,
 //!   and DDPG learns from rewards scaled to O(1) (`reward_scale`), with a step budget
-//!   per DDPG stage so that long episodes do not multiply the cost.
+//!   per DDPG stage so that long episodes do not multiply the cost. The reward drops the
+//!   `|trackPos|` term, which pays for the centre line only, so racing lines can pay;
+//!   leaving the track still costs (`docs/tasks.md` has the measurements).
 
 use scr_env::{EnvConfig, Starts};
 
@@ -23,8 +25,9 @@ pub enum TaskPreset {
     /// Runs written before presets existed read back as this one.
     #[default]
     ThesisText,
-    /// Laps in training: 8000-step episodes, one start in four from the grid, DDPG
-    /// rewards scaled by 1/100 and capped at a step budget per stage.
+    /// Laps in training: 8000-step episodes, one start in four from the grid, no
+    /// `|trackPos|` penalty, DDPG rewards scaled by 1/100 and capped at a step budget
+    /// per stage, ERL's NEAT stage handing over its fastest lap's genome.
     Laps,
 }
 
@@ -38,6 +41,10 @@ impl TaskPreset {
         let mut env = EnvConfig::thesis();
         if self == TaskPreset::Laps {
             env.termination.max_steps = Some(LAP_EPISODE_STEPS);
+            // The thesis's `|trackPos|` term pays the centre line only: traced agents held
+            // it (median |trackPos| 0.04) at ~100 km/h while the bot uses the width
+            // (±0.75). Leaving the track still costs 5× the speed.
+            env.penalty.track_pos_coefficient = 0.0;
         }
         env
     }
@@ -80,6 +87,38 @@ impl TaskPreset {
         }
     }
 
+    /// The NEAT config (neat-python INI text) for this task. The thesis's
+    /// `fitness_threshold` ends a run once one genome earns it; for 1000-step episodes it
+    /// is out of reach (200 000 = 200 km/h for every step), and `laps` multiplies it by
+    /// its episodes' 8× length so that it stays so, instead of ending NEAT after a
+    /// 45-s drive.
+    pub fn neat_ini(self, ini: &str) -> String {
+        let factor = match self {
+            TaskPreset::ThesisText => return ini.to_owned(),
+            TaskPreset::Laps => f64::from(LAP_EPISODE_STEPS) / 1000.0,
+        };
+        let mut out = String::with_capacity(ini.len() + 100);
+        for line in ini.lines() {
+            let threshold = line
+                .split_once('=')
+                .filter(|(key, _)| key.trim() == "fitness_threshold")
+                .and_then(|(_, value)| value.trim().parse::<f64>().ok());
+            match threshold {
+                Some(value) => {
+                    out.push_str(&format!(
+                        "# task `laps`: the thesis's {value} × {factor} (episodes {factor}× longer)\n"
+                    ));
+                    out.push_str(&format!("fitness_threshold     = {}\n", value * factor));
+                }
+                None => {
+                    out.push_str(line);
+                    out.push('\n');
+                }
+            }
+        }
+        out
+    }
+
     /// The name `--task` takes.
     pub fn name(self) -> &'static str {
         match self {
@@ -100,8 +139,31 @@ mod tests {
         assert_eq!(TaskPreset::ThesisText.ddpg_step_budget(1600), None);
         let laps = TaskPreset::Laps.env();
         assert_eq!(laps.termination.max_steps, Some(8000));
-        assert_eq!(laps.penalty, EnvConfig::thesis().penalty);
+        assert_eq!(laps.penalty.track_pos_coefficient, 0.0);
+        let thesis = EnvConfig::thesis().penalty;
+        assert_eq!(
+            laps.penalty.out_of_track_coefficient,
+            thesis.out_of_track_coefficient
+        );
+        assert_eq!(
+            laps.penalty.collision_coefficient,
+            thesis.collision_coefficient
+        );
         assert_eq!(TaskPreset::Laps.ddpg_step_budget(1600), Some(848_000));
+    }
+
+    #[test]
+    fn laps_keeps_the_fitness_threshold_out_of_reach() {
+        let thesis = neat_core::config::THESIS_NEAT_INI;
+        assert_eq!(TaskPreset::ThesisText.neat_ini(thesis), thesis);
+        let laps = neat_core::Config::from_str(&TaskPreset::Laps.neat_ini(thesis)).unwrap();
+        let text = neat_core::Config::from_str(thesis).unwrap();
+        assert_eq!(
+            laps.neat.fitness_threshold,
+            8.0 * text.neat.fitness_threshold
+        );
+        assert_eq!(laps.neat.pop_size, text.neat.pop_size);
+        assert_eq!(laps.genome, text.genome);
     }
 
     #[test]

@@ -39,7 +39,7 @@ impl DdpgExperiment {
     }
 }
 
-const STAGE: &str = "ddpg";
+pub(crate) const STAGE: &str = "ddpg";
 const CHECKPOINT: &str = "checkpoint.ddpg";
 /// The agent at the best window of returns so far, which the collapse guard restores.
 pub const GOOD: &str = "good.ddpg";

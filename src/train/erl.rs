@@ -24,8 +24,9 @@ use crate::genome_file;
 use crate::run_dir::RunDir;
 use crate::saved_agent::FrozenPolicy;
 use crate::selection::selection_lap;
+use crate::task::TaskPreset;
 use crate::train::ddpg::{After, DdpgExperiment, train_actor};
-use crate::train::neat::NeatExperiment;
+use crate::train::neat::{BEST_LAP, NeatExperiment};
 use crate::train::{Experiment, StageProgress};
 
 /// A sequential ERL experiment.
@@ -89,8 +90,15 @@ impl ErlExperiment {
         Ok(NeatExperiment {
             experiment,
             neat_ini: self.neat_ini.clone(),
-            selection_laps: false,
+            selection_laps: self.hands_over_best_lap(),
         })
+    }
+
+    /// Whether the NEAT stage drives a selection lap per generation and hands DDPG the
+    /// genome of its fastest lap (task `laps`), instead of the genome of the highest
+    /// training return (the thesis). The champion by return often cannot lap from the grid.
+    pub fn hands_over_best_lap(&self) -> bool {
+        self.experiment.task == TaskPreset::Laps
     }
 
     /// The DDPG stage as a DDPG experiment over the episodes NEAT left (`neat_episodes`).
@@ -117,7 +125,13 @@ pub fn train(
     mut on_episode: impl FnMut(&EpisodeRecord),
 ) -> Result<ErlResult> {
     let neat = exp.neat_stage()?;
-    let evolved = crate::train::neat::train(dir, &neat, &mut on_episode)?;
+    let champion = crate::train::neat::train(dir, &neat, &mut on_episode)?;
+    let best_lap = dir.file(BEST_LAP);
+    let evolved = if exp.hands_over_best_lap() && best_lap.exists() {
+        genome_file::read(&best_lap)?
+    } else {
+        champion
+    };
     let neat_done = StageProgress::load(dir, crate::train::neat::STAGE)?
         .context("the NEAT stage finished without writing its progress")?;
     let config = Config::from_str(&exp.neat_ini)?;
@@ -144,6 +158,16 @@ pub fn train(
         genome_file::write(&dir.file(TRAINED), &trained)?;
         Ok(trained)
     };
+    // The handed-over genome is the DDPG stage's agent at step 0: if it holds the run's
+    // fastest lap so far, it is the best trained agent until DDPG beats it. Written once,
+    // before the stage's first checkpoint, so a resume never overwrites a later best.
+    if exp.hands_over_best_lap()
+        && best_lap.exists()
+        && !dir.file(BEST_TRAINED).exists()
+        && StageProgress::load(dir, crate::train::ddpg::STAGE)?.is_none()
+    {
+        genome_file::write(&dir.file(BEST_TRAINED), &evolved)?;
+    }
     let track = Track::builtin(&exp.experiment.track)?;
     let on_checkpoint = |agent: &Ddpg<GenomeActor>, episode: u64| -> Result<()> {
         let trained = write_trained(agent)?;

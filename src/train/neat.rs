@@ -75,14 +75,14 @@ pub fn train(
     };
     // Rows after the checkpoint are run again; once the stage is over, the rows after it
     // belong to a later stage (ERL's DDPG) and stay.
-    if (population.generation() as u64) < generations {
+    if unfinished_stage(&population, generations) {
         keep_logged(dir, progress.episodes_done)?;
     }
     let mut log = dir.episode_log()?;
     let started = Instant::now();
     let mut best: Option<Genome> = population.best_genome().cloned();
     let track = scr_sim::track::Track::builtin(&exp.experiment.track)?;
-    while (population.generation() as u64) < generations {
+    while unfinished_stage(&population, generations) {
         let base = progress.episodes_done;
         let mut finished: Vec<(u64, scr_env::EpisodeStats)> = Vec::new();
         let mut generation_best: Option<Genome> = None;
@@ -153,6 +153,12 @@ pub fn train(
         }
     }
     best.context("no generation was evaluated: --episodes is smaller than the population size")
+}
+
+/// Whether generations remain: neat-python's `run` also ends when the fitness criterion
+/// is met, and `generation()` then stays put, so `solved_at` ends the stage too.
+fn unfinished_stage(population: &Population, generations: u64) -> bool {
+    (population.generation() as u64) < generations && population.solved_at().is_none()
 }
 
 /// One episode of `genome` with the start position of episode `k`.

@@ -19,6 +19,9 @@ pub enum EndReason {
     Backwards,
     /// The car stayed off the track without making progress (terminated).
     Stuck,
+    /// The car left the track further than [`Termination::off_track_limit`] allows
+    /// (terminated).
+    LeftTrack,
     /// The requested number of timed laps was completed (terminated).
     LapsCompleted,
     /// The step limit was reached (truncated).
@@ -42,6 +45,7 @@ impl fmt::Display for EndReason {
             EndReason::TooSlow => "too slow",
             EndReason::Backwards => "driving backwards",
             EndReason::Stuck => "stuck off the track",
+            EndReason::LeftTrack => "left the track",
             EndReason::LapsCompleted => "laps completed",
             EndReason::StepLimit => "step limit",
             EndReason::RaceOver => "race over",
@@ -83,6 +87,10 @@ pub struct Termination {
     pub backwards_speed_kmh: Option<f64>,
     /// End when the car is stuck off the track.
     pub stuck: Option<StuckRule>,
+    /// End as soon as `|trackPos|` exceeds this (1: the car's centre crossed the
+    /// track's edge). Off in the thesis (`None`), where a car off the track only earns
+    /// a penalty and may drive back.
+    pub off_track_limit: Option<f64>,
     /// Truncate after this many steps (thesis: 1000); `None` for evaluation laps.
     pub max_steps: Option<u32>,
     /// End after this many timed laps (`None`: never). Evaluation uses `Some(1)`.
@@ -97,6 +105,7 @@ impl Termination {
             grace_steps: 100,
             backwards_speed_kmh: Some(5.0),
             stuck: Some(StuckRule::default()),
+            off_track_limit: None,
             max_steps: Some(1000),
             max_laps: None,
         }
@@ -161,6 +170,12 @@ impl TerminationCheck {
         }
         if stuck {
             return Some(EndReason::Stuck);
+        }
+        if rules
+            .off_track_limit
+            .is_some_and(|limit| frame.track_pos.abs() > limit)
+        {
+            return Some(EndReason::LeftTrack);
         }
         if rules.max_steps.is_some_and(|max| steps >= max) {
             return Some(EndReason::StepLimit);
@@ -261,6 +276,21 @@ mod tests {
         }
         let f = frame(0.0, 0.0, 1.5, 10.5);
         assert_eq!(check.check(&rules, &f, 15, 0), Some(EndReason::Stuck));
+    }
+
+    #[test]
+    fn off_track_limit_ends_at_once_and_is_off_in_the_thesis() {
+        let mut check = TerminationCheck::default();
+        let off = frame(100.0, 0.0, -1.2, 0.0);
+        assert_eq!(check.check(&Termination::thesis(), &off, 5, 0), None);
+        let rules = Termination {
+            off_track_limit: Some(1.0),
+            ..Termination::thesis()
+        };
+        let edge = frame(100.0, 0.0, 1.0, 0.0);
+        assert_eq!(check.check(&rules, &edge, 5, 0), None);
+        assert_eq!(check.check(&rules, &off, 6, 0), Some(EndReason::LeftTrack));
+        assert!(!EndReason::LeftTrack.is_truncation());
     }
 
     #[test]
