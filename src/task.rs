@@ -9,8 +9,9 @@
 //!   1.25× our bot's pace), one in four starts from the grid as the evaluation lap does,
 //!   and DDPG learns from rewards scaled to O(1) (`reward_scale`), with a step budget
 //!   per DDPG stage so that long episodes do not multiply the cost. The reward drops the
-//!   `|trackPos|` term, which pays for the centre line only, so racing lines can pay;
-//!   leaving the track still costs (`docs/tasks.md` has the measurements).
+//!   `|trackPos|` term, which pays for the centre line only, so racing lines can pay,
+//!   and ends the episode when the car leaves the track, so that stopping never beats
+//!   driving on (`docs/tasks.md` has the measurements).
 
 use scr_env::{EnvConfig, Starts};
 
@@ -26,7 +27,7 @@ pub enum TaskPreset {
     #[default]
     ThesisText,
     /// Laps in training: 8000-step episodes, one start in four from the grid, no
-    /// `|trackPos|` penalty, DDPG rewards scaled by 1/100 and capped at a step budget
+    /// `|trackPos|` penalty, an end on leaving the track, DDPG rewards scaled by 1/100 and capped at a step budget
     /// per stage, ERL's NEAT stage handing over its fastest lap's genome.
     Laps,
 }
@@ -45,6 +46,10 @@ impl TaskPreset {
             // it (median |trackPos| 0.04) at ~100 km/h while the bot uses the width
             // (±0.75). Leaving the track still costs 5× the speed.
             env.penalty.track_pos_coefficient = 0.0;
+            // An episode ends when the car leaves the track. Driving on with a reward of
+            // −4·v per step made stopping the best a weak agent could do: 1415 of 1560
+            // DDPG-stage episodes of a laps ERL run ended "too slow", median 0.5 m driven.
+            env.termination.off_track_limit = Some(1.0);
         }
         env
     }
@@ -140,6 +145,8 @@ mod tests {
         let laps = TaskPreset::Laps.env();
         assert_eq!(laps.termination.max_steps, Some(8000));
         assert_eq!(laps.penalty.track_pos_coefficient, 0.0);
+        assert_eq!(laps.termination.off_track_limit, Some(1.0));
+        assert_eq!(EnvConfig::thesis().termination.off_track_limit, None);
         let thesis = EnvConfig::thesis().penalty;
         assert_eq!(
             laps.penalty.out_of_track_coefficient,
