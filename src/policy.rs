@@ -1,5 +1,7 @@
-//! What drives the car: anything that maps an observation to the two thesis actions.
+//! What drives the car: anything that maps an observation to the two thesis actions, and
+//! the adapters that make a genome's network or a frozen actor one.
 
+use ddpg_burn::FrozenActor;
 use neat_core::{Config, FeedForwardNetwork, Genome, NetworkError};
 
 /// A driving policy: observation in, `[steer, throttle/brake]` in [−1, 1] out.
@@ -49,5 +51,17 @@ impl Policy for NetworkPolicy {
             return [0.0, -1.0];
         }
         [self.outputs[0] as f32, self.outputs[1] as f32]
+    }
+}
+
+/// Any frozen actor as a policy.
+#[derive(Debug, Clone)]
+pub struct FrozenPolicy<F>(pub F);
+
+impl<F: FrozenActor> Policy for FrozenPolicy<F> {
+    fn act(&mut self, obs: &[f32]) -> [f32; 2] {
+        let mut action = [0.0_f32; 2];
+        self.0.act(obs, &mut action);
+        action
     }
 }

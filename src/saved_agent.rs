@@ -12,17 +12,18 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
-use ddpg_burn::{Ddpg, FrozenActor, FrozenMlp, MlpActor};
+use ddpg_burn::{Ddpg, FrozenMlp, MlpActor};
 use erl_bridge::{FrozenGenomeActor, GenomeActor};
 use neat_core::{Config, Genome};
 
 use crate::genome_file;
-use crate::policy::{NetworkPolicy, Policy};
-use crate::run_dir::RunDir;
-use crate::train::ddpg::{BEST, DdpgExperiment};
-use crate::train::erl::{BEST_TRAINED, ErlExperiment, TRAINED};
+use crate::policy::{FrozenPolicy, NetworkPolicy, Policy};
+use crate::run_dir::{RunDir, files};
+use crate::train::ddpg::DdpgExperiment;
+use crate::train::erl::ErlExperiment;
 use crate::train::iterative::IterativeExperiment;
-use crate::train::neat::{BEST_LAP, NeatExperiment};
+use crate::train::learner::Algorithm;
+use crate::train::neat::NeatExperiment;
 
 /// A trained agent, ready to drive.
 #[derive(Debug, Clone)]
@@ -69,18 +70,19 @@ impl SavedAgent {
         };
         let (manifest, _): (_, toml::Value) = RunDir::read(dir)?;
         let in_run = |what: &str| format!("{} (run {})", what, dir.display());
-        match manifest.algorithm.as_str() {
-            "neat" => {
+        match Algorithm::from_name(&manifest.algorithm) {
+            Some(Algorithm::Neat) => {
                 let (_, exp): (_, NeatExperiment) = RunDir::read(dir)?;
                 let config = Config::from_str(&exp.neat_ini).context(in_run("the NEAT config"))?;
-                let genome = genome_file::read(&chosen(BEST_LAP, "best-genome.json"))?;
+                let genome =
+                    genome_file::read(&chosen(files::BEST_LAP_GENOME, files::BEST_GENOME))?;
                 NetworkPolicy::new(&genome, &config).context(in_run("the best genome"))?;
                 Ok(Self::Neat {
                     genome,
                     config: Box::new(config),
                 })
             }
-            "ddpg" => {
+            Some(Algorithm::Ddpg) => {
                 let (_, exp): (_, DdpgExperiment) = RunDir::read(dir)?;
                 let mut agent = Ddpg::mlp(
                     exp.experiment.env.observation.len(),
@@ -89,31 +91,32 @@ impl SavedAgent {
                     &Device::flex(),
                 );
                 agent
-                    .load(chosen(BEST, "checkpoint.ddpg"))
+                    .load(chosen(files::BEST_DDPG, files::CHECKPOINT_DDPG))
                     .context(in_run("cannot load the DDPG checkpoint"))?;
                 Ok(Self::Ddpg(MlpActor::freeze(agent.actor())))
             }
-            "erl" => {
+            Some(Algorithm::Erl) => {
                 let (_, exp): (_, ErlExperiment) = RunDir::read(dir)?;
                 Self::erl(
-                    &chosen(BEST_TRAINED, TRAINED),
+                    &chosen(files::BEST_TRAINED_GENOME, files::TRAINED_GENOME),
                     &exp.neat_ini,
                     exp.convert,
                     false,
                 )
             }
-            "erl-iterative" => {
+            Some(Algorithm::ErlIterative) => {
                 let (_, exp): (_, IterativeExperiment) = RunDir::read(dir)?;
                 Self::erl(
-                    &chosen(BEST_TRAINED, TRAINED),
+                    &chosen(files::BEST_TRAINED_GENOME, files::TRAINED_GENOME),
                     &exp.neat_ini,
                     exp.convert,
                     true,
                 )
             }
-            other => bail!(
-                "{}: unknown algorithm {other:?} in manifest.toml (expected neat, ddpg, erl or erl-iterative)",
-                dir.display()
+            None => bail!(
+                "{}: unknown algorithm {:?} in manifest.toml (expected neat, ddpg, erl or erl-iterative)",
+                dir.display(),
+                manifest.algorithm
             ),
         }
     }
@@ -142,17 +145,17 @@ impl SavedAgent {
 
     /// The agent's name in tables: `NEAT`, `DDPG`, `ERL`, `ERL-iter`.
     pub fn label(&self) -> &'static str {
-        label_of(match self {
-            Self::Neat { .. } => "neat",
-            Self::Ddpg(_) => "ddpg",
+        match self {
+            Self::Neat { .. } => Algorithm::Neat,
+            Self::Ddpg(_) => Algorithm::Ddpg,
             Self::Erl {
                 iterative: false, ..
-            } => "erl",
+            } => Algorithm::Erl,
             Self::Erl {
                 iterative: true, ..
-            } => "erl-iterative",
-        })
-        .unwrap_or("?")
+            } => Algorithm::ErlIterative,
+        }
+        .label()
     }
 
     /// A fresh policy that drives like the agent.
@@ -165,36 +168,9 @@ impl SavedAgent {
     }
 }
 
-/// The table label of a run's algorithm as its manifest names it (`erl` → `ERL`).
-pub fn label_of(algorithm: &str) -> Option<&'static str> {
-    LABELS
-        .iter()
-        .find(|(name, _)| *name == algorithm)
-        .map(|&(_, label)| label)
-}
-
-/// Manifest algorithm names and their table labels.
-const LABELS: [(&str, &str); 4] = [
-    ("neat", "NEAT"),
-    ("ddpg", "DDPG"),
-    ("erl", "ERL"),
-    ("erl-iterative", "ERL-iter"),
-];
-
 /// The table label of the run in `dir`, from its manifest.
 pub fn run_label(dir: &Path) -> Result<String> {
     let (manifest, _): (_, toml::Value) = RunDir::read(dir)?;
-    Ok(label_of(&manifest.algorithm).map_or(manifest.algorithm, str::to_owned))
-}
-
-/// Any frozen actor as a policy.
-#[derive(Debug, Clone)]
-pub struct FrozenPolicy<F>(pub F);
-
-impl<F: FrozenActor> Policy for FrozenPolicy<F> {
-    fn act(&mut self, obs: &[f32]) -> [f32; 2] {
-        let mut action = [0.0_f32; 2];
-        self.0.act(obs, &mut action);
-        action
-    }
+    Ok(Algorithm::from_name(&manifest.algorithm)
+        .map_or(manifest.algorithm, |a| a.label().to_owned()))
 }
