@@ -1,22 +1,16 @@
 //! A run directory: everything one training run writes, so a person can open it and a
-//! resumed run can pick it up.
-//!
-//! ```text
-//! runs/<name>/
-//!   config.toml      the resolved experiment configuration
-//!   manifest.toml    seed, git revision, start/end time, machine
-//!   episodes.csv     one row per episode, flushed as written
-//!   checkpoint.*     the learner's state, written atomically
-//!   best.*           the best genome / actor so far
-//!   laptimes.md/.csv the evaluation
-//! ```
+//! resumed run can pick it up. [`files`] names every file (`docs/reproducing.md` lists
+//! them with what they hold).
+
+pub mod files;
+pub mod resume;
 
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use serde::{Deserialize, Serialize};
 
-use crate::atomic::write_atomic;
+use crate::atomic::{remove_leftovers, write_atomic};
 use crate::episode_log::{EpisodeLog, EpisodeLogError};
 
 /// Errors of the run directory, naming the file.
@@ -44,6 +38,14 @@ pub enum RunDirError {
     /// The directory holds a run already and `--resume` was not given.
     #[error("{0} already holds a run; pass --resume to continue it or choose another --out")]
     Exists(PathBuf),
+    /// Files of the run disagree: resuming would give another run than the one started.
+    #[error("{path}: {problem}; the run cannot resume as it was")]
+    Disagree {
+        /// The file that disagrees.
+        path: PathBuf,
+        /// With what.
+        problem: String,
+    },
     /// `--resume` was given (or a run was to be read) but there is no run there.
     #[error("{0} holds no run (no manifest.toml)")]
     NothingToResume(PathBuf),
@@ -94,12 +96,16 @@ impl RunDir {
         resume: bool,
     ) -> Result<(Self, C), RunDirError> {
         let path = path.into();
-        let manifest_path = path.join("manifest.toml");
-        let config_path = path.join("config.toml");
+        let manifest_path = path.join(files::MANIFEST);
+        let config_path = path.join(files::CONFIG);
         if resume {
             if !manifest_path.exists() {
                 return Err(RunDirError::NothingToResume(path));
             }
+            remove_leftovers(&path).map_err(|source| RunDirError::Io {
+                path: path.clone(),
+                source,
+            })?;
             let mut manifest: Manifest = read_toml(&manifest_path)?;
             manifest.sessions += 1;
             manifest.finished = None;
@@ -134,13 +140,13 @@ impl RunDir {
 
     /// Reads the manifest and the stored config of the run in `path`, without opening it.
     pub fn read<C: for<'de> Deserialize<'de>>(path: &Path) -> Result<(Manifest, C), RunDirError> {
-        let manifest_path = path.join("manifest.toml");
+        let manifest_path = path.join(files::MANIFEST);
         if !manifest_path.exists() {
             return Err(RunDirError::NothingToResume(path.to_owned()));
         }
         Ok((
             read_toml(&manifest_path)?,
-            read_toml(&path.join("config.toml"))?,
+            read_toml(&path.join(files::CONFIG))?,
         ))
     }
 
@@ -161,7 +167,7 @@ impl RunDir {
 
     /// The episode log, opened for appending.
     pub fn episode_log(&self) -> Result<EpisodeLog, RunDirError> {
-        Ok(EpisodeLog::open(self.file("episodes.csv"))?)
+        Ok(EpisodeLog::open(self.file(files::EPISODES))?)
     }
 
     /// Records the end of this invocation (a run and each of its resumes) in the manifest.
@@ -171,7 +177,7 @@ impl RunDir {
     }
 
     fn write_manifest(&self) -> Result<(), RunDirError> {
-        write_toml(&self.path.join("manifest.toml"), &self.manifest)
+        write_toml(&self.path.join(files::MANIFEST), &self.manifest)
     }
 }
 

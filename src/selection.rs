@@ -20,12 +20,9 @@ use crate::laptimes::{LapResult, dnf_spelling, round_cs, round_ms};
 use crate::policy::Policy;
 use crate::run_dir::RunDir;
 
-/// Every selection lap: episode, lap time (empty when not finished), wall contacts,
-/// time off the track, why the lap was not finished.
-pub const EVALUATIONS: &str = "evaluations.csv";
-
-/// The best selection lap so far.
-const BEST: &str = "best.toml";
+// Every selection lap: episode, lap time (empty when not finished), wall contacts, time
+// off the track, why the lap was not finished; the best so far in `best.toml`.
+use crate::run_dir::files::{BEST_LAP as BEST, EVALUATIONS};
 
 /// The fastest finished selection lap of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -102,14 +99,17 @@ pub fn finished_laps(dir: &Path) -> Result<Vec<(u64, f64)>> {
 
 /// Drives `policy` for one lap from the grid of `track`, logs the lap as done after
 /// `episode` training episodes, and returns whether it is the fastest finished lap of the
-/// run so far (then recorded as the best; the caller saves the agent).
+/// run so far. Then `save_agent` saves the agent that drove it, before the lap is recorded
+/// as the best: `best.toml` never names a lap whose agent is not on disk.
 pub fn selection_lap(
     dir: &RunDir,
     track: &Track,
     episode: u64,
     policy: &mut dyn Policy,
+    save_agent: impl FnOnce() -> Result<()>,
 ) -> Result<bool> {
     let lap = evaluation_lap("selection", track, policy)?;
+    crate::fault::before_foreign_write();
     append(dir, episode, &lap)?;
     let Some(lap_time_s) = lap.lap_time_s else {
         return Ok(false);
@@ -118,6 +118,7 @@ pub fn selection_lap(
     if best.is_some_and(|b| b.lap_time_s <= lap_time_s) {
         return Ok(false);
     }
+    save_agent()?;
     let record = BestLap {
         episode,
         lap_time_s,
@@ -177,19 +178,19 @@ mod tests {
         let track = Track::builtin("e-track-5").unwrap();
         assert_eq!(best_lap(dir.path()).unwrap(), None);
 
-        assert!(selection_lap(&dir, &track, 50, &mut driver(0.6)).unwrap());
+        assert!(selection_lap(&dir, &track, 50, &mut driver(0.6), || Ok(())).unwrap());
         let first = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(first.episode, 50);
         // Parked: no lap, never the best.
         let mut parked = |_: &[f32]| [0.0_f32, -1.0];
-        assert!(!selection_lap(&dir, &track, 100, &mut parked).unwrap());
+        assert!(!selection_lap(&dir, &track, 100, &mut parked, || Ok(())).unwrap());
         // Faster: the new best.
-        assert!(selection_lap(&dir, &track, 150, &mut driver(1.0)).unwrap());
+        assert!(selection_lap(&dir, &track, 150, &mut driver(1.0), || Ok(())).unwrap());
         let best = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(best.episode, 150);
         assert!(best.lap_time_s < first.lap_time_s, "{best:?} vs {first:?}");
         // Slower again: the best stays.
-        assert!(!selection_lap(&dir, &track, 200, &mut driver(0.6)).unwrap());
+        assert!(!selection_lap(&dir, &track, 200, &mut driver(0.6), || Ok(())).unwrap());
         assert_eq!(best_lap(dir.path()).unwrap(), Some(best));
 
         let finished = finished_laps(dir.path()).unwrap();
