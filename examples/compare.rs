@@ -10,6 +10,9 @@ use erl_racing::laptimes::markdown_table;
 use erl_racing::run::{RunArgs, compare};
 
 #[derive(Parser)]
+#[command(
+    about = "The thesis's whole comparison: NEAT, DDPG, sequential ERL and iterative ERL trained side by side on e-track-2, the reference bot, one lap per agent on each of the four thesis tracks (Table 5) and the learning curves on one chart (Figure 23). Writes runs/compare-seed<S> (or --out) and prints the lap-time table."
+)]
 struct Args {
     #[command(flatten)]
     run: RunArgs,

@@ -6,6 +6,7 @@ use std::path::Path;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
+use crate::run_dir::files;
 use crate::saved_agent::Pick;
 
 /// How one agent's evaluation lap on one track went.
@@ -56,7 +57,7 @@ pub fn driver(dir: &Path, pick: Pick) -> Result<String> {
         // Without a finished selection lap NEAT's agent is its champion, not its last genome.
         return Ok("champion (best training return)".to_owned());
     }
-    let episodes = crate::episode_log::EpisodeLog::read(&dir.join("episodes.csv"))?.len();
+    let episodes = crate::episode_log::EpisodeLog::read(&dir.join(files::EPISODES))?.len();
     Ok(format!(
         "last, episode {}",
         crate::plot::format_number(episodes as f64, 0)
@@ -169,13 +170,13 @@ pub fn markdown_table(results: &[LapResult]) -> String {
 /// Writes `laptimes.md` and `laptimes.csv` into `dir`, atomically. The CSV has lap times
 /// to the millisecond and time off the track to the hundredth of a second.
 pub fn write(dir: &Path, results: &[LapResult]) -> std::io::Result<()> {
-    crate::atomic::write_atomic(&dir.join("laptimes.md"), markdown_table(results).as_bytes())?;
+    crate::atomic::write_atomic(&dir.join(files::LAPTIMES_MD), markdown_table(results).as_bytes())?;
     let mut writer = csv::Writer::from_writer(Vec::new());
     for r in results {
         writer.serialize(tidy(r)).map_err(std::io::Error::other)?;
     }
     let bytes = writer.into_inner().map_err(|e| e.into_error())?;
-    crate::atomic::write_atomic(&dir.join("laptimes.csv"), &bytes)
+    crate::atomic::write_atomic(&dir.join(files::LAPTIMES_CSV), &bytes)
 }
 
 fn unique<'a>(names: impl Iterator<Item = &'a str>) -> Vec<&'a str> {

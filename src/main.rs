@@ -1,6 +1,6 @@
 //! The `erl-racing` command line: a thin layer over the workspace's libraries.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -10,12 +10,15 @@ use scr_sim::server::{Server, ServerOptions};
 use scr_sim::track::{Track, import_file};
 use scr_sim::world::{SimConfig, Start};
 
+use erl_racing::atomic::write_atomic;
 use erl_racing::drive::bot_race;
-use erl_racing::laptimes::{self, format_lap_time, markdown_table};
+use erl_racing::laptimes::{self, LapResult, format_lap_time, markdown_table};
 use erl_racing::link::LinkSpec;
 use erl_racing::plot::learning_curves;
 use erl_racing::run::{self, RunArgs};
+use erl_racing::run_dir::files;
 use erl_racing::saved_agent::{Pick, run_label};
+use erl_racing::train::learner::Algorithm;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -59,7 +62,7 @@ enum Command {
             value_delimiter = ',',
             default_value = "neat,ddpg,erl"
         )]
-        learners: Vec<run::LearnerKind>,
+        learners: Vec<Algorithm>,
         /// Runs of a study trained at a time (each NEAT run also races in parallel).
         #[arg(long, default_value_t = 2)]
         jobs: usize,
@@ -155,47 +158,30 @@ enum Command {
         #[arg(long, short)]
         verbose: bool,
     },
-    /// Import a TORCS track XML file into the simulator's track format (JSON on stdout).
+    /// Import a TORCS track XML file into the simulator's track format (JSON on stdout,
+    /// or into --out).
     ImportTrack {
         /// Path to `<category>/<name>/<name>.xml` from TORCS's data.
         xml: PathBuf,
+        /// Write the JSON to this file (only once the import succeeded; a shell's `>`
+        /// creates its file even when the import fails).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
-}
-
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-enum Algorithm {
-    Neat,
-    Ddpg,
-    Erl,
-    ErlIterative,
 }
 
 fn load_track(name: &str) -> Result<Track> {
     if name.ends_with(".xml") {
         Track::from_torcs_xml(name).with_context(|| format!("cannot import TORCS track {name}"))
     } else {
-        Track::builtin(name).with_context(|| {
-            format!(
-                "unknown track {name:?}; built-in tracks: {}",
-                Track::builtin_names().join(", ")
-            )
-        })
+        // The error names the built-in tracks.
+        Ok(Track::builtin(name)?)
     }
 }
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Train { algorithm, run } => {
-            let trained = match algorithm {
-                Algorithm::Neat => run::neat(&run),
-                Algorithm::Ddpg => run::ddpg(&run),
-                Algorithm::Erl => run::erl(&run),
-                Algorithm::ErlIterative => run::erl_iterative(&run),
-            }?;
-            println!("run directory: {}", trained.dir.display());
-            print!("{}", markdown_table(&trained.laps));
-            Ok(())
-        }
+        Command::Train { algorithm, run } => train(algorithm, &run),
         Command::Compare {
             run,
             seeds: Some(seeds),
@@ -215,92 +201,20 @@ fn run(cli: Cli) -> Result<()> {
             track,
             last,
             out,
-        } => {
-            let pick = if last { Pick::Last } else { Pick::Best };
-            let map = Track::builtin(&track)?;
-            let lap = erl_racing::trace::record_agent_lap(&agent, &map, pick)?;
-            let bot = erl_racing::trace::record_bot_lap(&map);
-            let png = out.unwrap_or_else(|| agent.join(format!("trace-{track}.png")));
-            let csv = png.with_extension("csv");
-            erl_racing::trace::write_csv(&csv, &lap)?;
-            erl_racing::trace::draw(&png, &map, &[lap.clone(), bot.clone()])?;
-            for t in [&lap, &bot] {
-                let time = t.lap_time_s.map_or(t.ended.clone(), format_lap_time);
-                println!("{}: {time}", t.driver);
-            }
-            println!("wrote {} and {}", png.display(), csv.display());
-            Ok(())
-        }
+        } => trace(&agent, &track, last, out),
         Command::Eval {
             agent,
             link,
             track,
             out,
             last,
-        } => {
-            let pick = if last { Pick::Last } else { Pick::Best };
-            let laps = run::evaluate_run(&agent, pick, &link, &track)?;
-            if let Some(out) = out {
-                std::fs::create_dir_all(&out)
-                    .with_context(|| format!("cannot create {}", out.display()))?;
-                laptimes::write(&out, &laps)
-                    .with_context(|| format!("cannot write lap times into {}", out.display()))?;
-            }
-            print!("{}", markdown_table(&laps));
-            Ok(())
-        }
-        Command::Plot { runs, out, title } => {
-            let curves = runs
-                .iter()
-                .map(|dir| run::run_curve(&run_label(dir)?, dir))
-                .collect::<Result<Vec<_>>>()?;
-            learning_curves(&out, &title, &curves)
-                .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", out.display()))?;
-            eprintln!("wrote {}", out.display());
-            Ok(())
-        }
+        } => eval(&agent, &link, &track, out.as_deref(), last),
+        Command::Plot { runs, out, title } => plot(&runs, &out, &title),
         Command::Drive {
             bot: _,
             tracks,
             laps,
-        } => {
-            if laps == 0 {
-                bail!("--laps must be at least 1");
-            }
-            let tracks = if tracks.is_empty() {
-                Track::builtin_names()
-                    .iter()
-                    .map(|s| s.to_string())
-                    .collect()
-            } else {
-                tracks
-            };
-            println!("| track | laps | best | wall contacts | off track (s) | note |");
-            println!("| --- | --- | --- | --- | --- | --- |");
-            for name in tracks {
-                let report = bot_race(&load_track(&name)?, laps);
-                let times: Vec<String> = report
-                    .lap_times
-                    .iter()
-                    .map(|&t| format_lap_time(t))
-                    .collect();
-                let best = report.lap_times.iter().copied().reduce(f64::min);
-                println!(
-                    "| {} | {} | {} | {} | {:.1} | {} |",
-                    report.track,
-                    if times.is_empty() {
-                        "none".to_owned()
-                    } else {
-                        times.join(", ")
-                    },
-                    best.map_or("–".to_owned(), format_lap_time),
-                    report.wall_contacts,
-                    report.off_track_s,
-                    report.stopped.as_deref().unwrap_or(""),
-                );
-            }
-            Ok(())
-        }
+        } => drive(tracks, laps),
         Command::Serve {
             track,
             port,
@@ -311,7 +225,6 @@ fn run(cli: Cli) -> Result<()> {
             random_start_seed,
             verbose,
         } => {
-            let track = load_track(&track)?;
             let start = random_start_seed.map_or(Start::Grid, |seed| Start::Random { seed });
             let options = ServerOptions {
                 clients,
@@ -325,40 +238,170 @@ fn run(cli: Cli) -> Result<()> {
                 verbose,
                 ..ServerOptions::default()
             };
-            let name = track.name().to_owned();
-            let server =
-                Server::bind(track, port, options).context("cannot start the SCR server")?;
-            eprintln!(
-                "serving {name} on 127.0.0.1 ports {:?}; Ctrl-C to stop",
-                server.ports()
-            );
-            let sessions = server.run().context("the SCR server stopped")?;
-            eprintln!("{} session(s) ended", sessions.len());
-            Ok(())
+            serve(load_track(&track)?, port, options)
         }
-        Command::ImportTrack { xml } => {
-            let mut data =
-                import_file(&xml).with_context(|| format!("cannot import {}", xml.display()))?;
-            data.source = format!("TORCS track file {}", xml.display());
-            let json = data.to_json();
-            let track = Track::from_data(data).context("imported, but the track does not build")?;
-            eprintln!(
-                "{}: {:.1} m long, {} m wide",
-                track.name(),
-                track.length(),
-                track.width()
-            );
-            println!("{json}");
-            Ok(())
-        }
+        Command::ImportTrack { xml, out } => import_track(&xml, out.as_deref()),
     }
+}
+
+fn train(algorithm: Algorithm, args: &RunArgs) -> Result<()> {
+    let trained = run::train_algorithm(algorithm, args)?;
+    println!("run directory: {}", trained.dir.display());
+    print!("{}", markdown_table(&trained.laps));
+    Ok(())
+}
+
+fn trace(agent: &Path, track: &str, last: bool, out: Option<PathBuf>) -> Result<()> {
+    let pick = if last { Pick::Last } else { Pick::Best };
+    let map = Track::builtin(track)?;
+    let lap = erl_racing::trace::record_agent_lap(agent, &map, pick)?;
+    let bot = erl_racing::trace::record_bot_lap(&map);
+    let (png, csv) = match out {
+        Some(png) => {
+            let csv = png.with_extension("csv");
+            (png, csv)
+        }
+        None => (
+            agent.join(files::trace_png(track)),
+            agent.join(files::trace_csv(track)),
+        ),
+    };
+    erl_racing::trace::write_csv(&csv, &lap)?;
+    erl_racing::trace::draw(&png, &map, &[lap.clone(), bot.clone()])?;
+    for t in [&lap, &bot] {
+        let time = t.lap_time_s.map_or(t.ended.clone(), format_lap_time);
+        println!("{}: {time}", t.driver);
+    }
+    println!("wrote {} and {}", png.display(), csv.display());
+    Ok(())
+}
+
+fn eval(agent: &Path, link: &LinkSpec, track: &str, out: Option<&Path>, last: bool) -> Result<()> {
+    let pick = if last { Pick::Last } else { Pick::Best };
+    let laps = run::evaluate_run(agent, pick, link, track)?;
+    if let Some(out) = out {
+        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+        laptimes::write(out, &laps)
+            .with_context(|| format!("cannot write lap times into {}", out.display()))?;
+    }
+    print!("{}", markdown_table(&laps));
+    Ok(())
+}
+
+fn plot(runs: &[PathBuf], out: &Path, title: &str) -> Result<()> {
+    let curves = runs
+        .iter()
+        .map(|dir| run::run_curve(&run_label(dir)?, dir))
+        .collect::<Result<Vec<_>>>()?;
+    learning_curves(out, title, &curves)
+        .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", out.display()))?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
+/// The bot's races as the lap-time table (its best lap per track); every lap on stderr.
+fn drive(names: Vec<String>, laps: u32) -> Result<()> {
+    if laps == 0 {
+        bail!("--laps must be at least 1");
+    }
+    let names = if names.is_empty() {
+        Track::builtin_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    } else {
+        names
+    };
+    // Every track is loaded before the first race, so a wrong name stops it all at once.
+    let tracks = names
+        .iter()
+        .map(|name| load_track(name))
+        .collect::<Result<Vec<_>>>()?;
+    let mut rows = Vec::new();
+    for track in &tracks {
+        let report = bot_race(track, laps);
+        let times: Vec<String> = report
+            .lap_times
+            .iter()
+            .map(|&t| format_lap_time(t))
+            .collect();
+        eprintln!(
+            "{}: laps {}",
+            report.track,
+            if times.is_empty() {
+                "none".to_owned()
+            } else {
+                times.join(", ")
+            }
+        );
+        rows.push(LapResult {
+            agent: format!("Bot (best of {laps})"),
+            track: report.track,
+            lap_time_s: report.lap_times.iter().copied().reduce(f64::min),
+            wall_contacts: report.wall_contacts as u32,
+            off_track_s: report.off_track_s,
+            dnf_reason: report.stopped,
+        });
+    }
+    print!("{}", markdown_table(&rows));
+    Ok(())
+}
+
+fn serve(track: Track, port: u16, options: ServerOptions) -> Result<()> {
+    let name = track.name().to_owned();
+    let server = Server::bind(track, port, options).context("cannot start the SCR server")?;
+    eprintln!(
+        "serving {name} on 127.0.0.1 ports {:?}; Ctrl-C to stop",
+        server.ports()
+    );
+    let sessions = server.run().context("the SCR server stopped")?;
+    eprintln!("{} session(s) ended", sessions.len());
+    Ok(())
+}
+
+fn import_track(xml: &Path, out: Option<&Path>) -> Result<()> {
+    let mut data = import_file(xml).with_context(|| format!("cannot import {}", xml.display()))?;
+    data.source = format!("TORCS track file {}", xml.display());
+    let json = data.to_json();
+    let track = Track::from_data(data).context("imported, but the track does not build")?;
+    eprintln!(
+        "{}: {:.1} m long, {} m wide",
+        track.name(),
+        track.length(),
+        track.width()
+    );
+    match out {
+        Some(out) => write_atomic(out, format!("{json}\n").as_bytes())
+            .with_context(|| format!("cannot write {}", out.display()))?,
+        None => println!("{json}"),
+    }
+    Ok(())
+}
+
+/// The error and its causes in one line, each cause once: a cause whose text its
+/// context already ends with (`file: No such file` above `No such file`) is left out.
+fn one_line(error: &anyhow::Error) -> String {
+    let mut line = String::new();
+    let mut previous = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if previous.ends_with(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+        previous = text;
+    }
+    line
 }
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("erl-racing: {e:#}");
+            eprintln!("erl-racing: {}", one_line(&e));
             ExitCode::FAILURE
         }
     }

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use indicatif::MultiProgress;
 use scr_env::UdpLink;
 use scr_sim::track::Track;
@@ -14,40 +14,45 @@ use crate::evaluate::{THESIS_TRACKS, bot_lap, evaluation_lap, lap_on};
 use crate::laptimes::{self, LapResult};
 use crate::link::LinkSpec;
 use crate::plot::{Curve, learning_curves};
-use crate::progress::{Stage, TrainingProgress};
-use crate::run_dir::RunDir;
+use crate::progress::TrainingProgress;
+use crate::run_dir::{RunDir, files};
 use crate::saved_agent::{Pick, SavedAgent, run_label};
 use crate::task::TaskPreset;
 use crate::train::ddpg::DdpgExperiment;
 use crate::train::erl::ErlExperiment;
 use crate::train::iterative::IterativeExperiment;
+use crate::train::learner::{Algorithm, Learner, Setting};
 use crate::train::neat::NeatExperiment;
 
-/// The flags every training run takes; the defaults are the thesis's.
-#[derive(Debug, Clone, clap::Args)]
+/// The flags every training run takes; the defaults are the thesis's. A flag left out
+/// takes the run's stored value on `--resume` and the thesis's default otherwise; a flag
+/// given with `--resume` must agree with `config.toml`.
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct RunArgs {
-    /// Training episodes (the thesis: 2500 for every learner).
-    #[arg(long, default_value_t = 2500)]
-    pub episodes: u64,
-    /// Master seed: the same seed gives the same run.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Training episodes [default: 2500, the thesis's for every learner; ERL keeps the
+    /// thesis's 900 : 1600 split of NEAT and DDPG].
+    #[arg(long)]
+    pub episodes: Option<u64>,
+    /// Master seed: the same seed gives the same run [default: 1].
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// The task: `laps` (episodes that hold a lap, grid starts, scaled DDPG rewards, a
     /// step budget and a collapse guard) or `thesis-text` (the thesis's text literally:
-    /// 1000-step episodes from random starts at rest). docs/reproducing.md says why.
-    #[arg(long, value_enum, default_value_t = TaskPreset::Laps)]
-    pub task: TaskPreset,
+    /// 1000-step episodes from random starts at rest). docs/reproducing.md says why
+    /// [default: laps].
+    #[arg(long, value_enum)]
+    pub task: Option<TaskPreset>,
     /// Run directory (default: runs/<algorithm>-seed<seed>).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Continue the run in --out from its last checkpoint.
+    /// Continue the run in --out from its last checkpoint, with its stored config.
     #[arg(long)]
     pub resume: bool,
     /// Train against an SCR server (`udp://HOST:PORT`: real TORCS with scr_server, or
     /// `erl-racing serve`) instead of the embedded simulator; episodes then run one at a
-    /// time, from the server's own track and start.
-    #[arg(long, default_value = "embedded")]
-    pub link: LinkSpec,
+    /// time, from the server's own track and start [default: embedded].
+    #[arg(long)]
+    pub link: Option<LinkSpec>,
     /// Log a line every 50 episodes instead of drawing a progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -56,25 +61,50 @@ pub struct RunArgs {
     pub bars: MultiProgress,
 }
 
+/// The seed a run takes when `--seed` is not given.
+pub const DEFAULT_SEED: u64 = 1;
+
+/// The task a new run takes when `--task` is not given.
+pub const DEFAULT_TASK: TaskPreset = TaskPreset::Laps;
+
 impl RunArgs {
     /// The thesis's defaults with `seed`, as the command line gives them.
     pub fn thesis(seed: u64) -> Self {
         Self {
-            episodes: 2500,
-            seed,
-            task: TaskPreset::Laps,
-            out: None,
-            resume: false,
-            link: LinkSpec::Embedded,
-            quiet: false,
-            bars: MultiProgress::new(),
+            seed: Some(seed),
+            ..Self::default()
         }
     }
 
-    fn dir(&self, algorithm: &str) -> PathBuf {
-        self.out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from(format!("runs/{algorithm}-seed{}", self.seed)))
+    /// The master seed.
+    pub fn seed(&self) -> u64 {
+        self.seed.unwrap_or(DEFAULT_SEED)
+    }
+
+    /// The settings given on the command line, each with its flag as typed: the one list
+    /// a new config flag joins.
+    pub fn settings(&self) -> Vec<(String, Setting)> {
+        let mut given = Vec::new();
+        // The task first: it sets the environment the other settings may refine.
+        if let Some(task) = self.task {
+            given.push((format!("--task {}", task.name()), Setting::Task(task)));
+        }
+        if let Some(episodes) = self.episodes {
+            given.push((
+                format!("--episodes {episodes}"),
+                Setting::Episodes(episodes),
+            ));
+        }
+        if let Some(link) = &self.link {
+            given.push((format!("--link {link}"), Setting::Link(link.clone())));
+        }
+        given
+    }
+
+    fn dir(&self, algorithm: Algorithm) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| {
+            PathBuf::from(format!("runs/{}-seed{}", algorithm.name(), self.seed()))
+        })
     }
 
     fn progress(&self, label: &str, episodes: u64, dir: &RunDir) -> Result<TrainingProgress> {
@@ -85,6 +115,60 @@ impl RunArgs {
             dir.episode_log()?.len(),
             self.quiet,
         ))
+    }
+
+    /// The experiment to run in `path`: the thesis's with the flags given, or on
+    /// `--resume` the stored one, which the flags given must agree with.
+    fn experiment<L: Learner>(&self, path: &Path) -> Result<L> {
+        if !self.resume {
+            let mut exp = L::thesis(self.seed());
+            if self.task.is_none() {
+                exp.apply(&Setting::Task(DEFAULT_TASK))?;
+            }
+            for (_, setting) in self.settings() {
+                exp.apply(&setting)?;
+            }
+            return Ok(exp);
+        }
+        let (manifest, stored): (_, toml::Value) = RunDir::read(path)?;
+        if manifest.algorithm != L::ALGORITHM.name() {
+            bail!(
+                "{} holds a {} run (manifest.toml), not {}; resume it with `train {}`",
+                path.display(),
+                manifest.algorithm,
+                L::ALGORITHM.name(),
+                manifest.algorithm
+            );
+        }
+        let stored: L = stored
+            .try_into()
+            .with_context(|| format!("{}", path.join(files::CONFIG).display()))?;
+        let mut contradicting = Vec::new();
+        if let Some(seed) = self.seed
+            && seed != manifest.seed
+        {
+            contradicting.push(format!("--seed {seed} (the run's is {})", manifest.seed));
+        }
+        for (flag, setting) in self.settings() {
+            let mut changed = stored.clone();
+            if changed.apply(&setting).is_err() || changed != stored {
+                contradicting.push(flag);
+            }
+        }
+        if !contradicting.is_empty() {
+            bail!(
+                "{}: {} contradict{} the stored run; resume without {}",
+                path.join(files::CONFIG).display(),
+                contradicting.join(", "),
+                if contradicting.len() == 1 { "s" } else { "" },
+                if contradicting.len() == 1 {
+                    "it"
+                } else {
+                    "them"
+                },
+            );
+        }
+        Ok(stored)
     }
 }
 
@@ -97,72 +181,42 @@ pub struct Trained {
     pub laps: Vec<LapResult>,
 }
 
-/// Trains NEAT (Appendix A) and evaluates its best genome.
-pub fn neat(args: &RunArgs) -> Result<Trained> {
-    let mut wanted = NeatExperiment::thesis(args.seed);
-    wanted.experiment.set_task(args.task);
-    wanted.experiment.episodes = args.episodes;
-    wanted.experiment.link = args.link.clone();
-    let (mut dir, exp) = RunDir::open(args.dir("neat"), "neat", args.seed, wanted, args.resume)?;
-    let mut progress = args.progress("NEAT", exp.experiment.episodes, &dir)?;
-    crate::train::neat::train(&dir, &exp, |row| progress.episode(row))?;
-    progress.finish();
-    finish(&mut dir)
-}
-
-/// Trains DDPG (Appendix B) and evaluates its actor, acting without exploration.
-pub fn ddpg(args: &RunArgs) -> Result<Trained> {
-    let mut wanted = DdpgExperiment::thesis(args.seed);
-    wanted.experiment.set_task(args.task);
-    wanted.experiment.episodes = args.episodes;
-    wanted.experiment.link = args.link.clone();
-    let (mut dir, exp) = RunDir::open(args.dir("ddpg"), "ddpg", args.seed, wanted, args.resume)?;
-    let mut progress = args.progress("DDPG", exp.experiment.episodes, &dir)?;
-    crate::train::ddpg::train(&dir, &exp, |row| progress.episode(row))?;
-    progress.finish();
-    finish(&mut dir)
-}
-
-/// Trains sequential ERL (Appendix C NEAT, conversion, Appendix B DDPG) and evaluates
-/// the trained actor.
-pub fn erl(args: &RunArgs) -> Result<Trained> {
-    let mut wanted = ErlExperiment::thesis(args.seed).with_episodes(args.episodes)?;
-    wanted.experiment.set_task(args.task);
-    wanted.experiment.link = args.link.clone();
-    let (mut dir, exp) = RunDir::open(args.dir("erl"), "erl", args.seed, wanted, args.resume)?;
-    let neat_episodes = exp.neat_stage()?.experiment.episodes;
-    let stages = vec![
-        Stage::new("neat", "NEAT", neat_episodes),
-        Stage::new(
-            "ddpg",
-            "DDPG",
-            exp.experiment.episodes.saturating_sub(neat_episodes),
-        ),
-    ];
+/// Trains the learner `L` with `args` in its run directory, then evaluates the saved
+/// agent (DDPG and ERL acting without exploration) and writes the lap times and the
+/// learning curve.
+pub fn train<L: Learner>(args: &RunArgs) -> Result<Trained> {
+    let algorithm = L::ALGORITHM;
+    let path = args.dir(algorithm);
+    let wanted: L = args.experiment(&path)?;
+    let seed = wanted.experiment().seed;
+    let (mut dir, exp) = RunDir::open(&path, algorithm.name(), seed, wanted, args.resume)?;
     let mut progress = args
-        .progress("ERL", exp.experiment.episodes, &dir)?
-        .with_stages(stages);
-    crate::train::erl::train(&dir, &exp, |row| progress.episode(row))?;
+        .progress(algorithm.label(), exp.experiment().episodes, &dir)?
+        .with_stages(exp.stages()?);
+    exp.train(&dir, &mut |row| progress.episode(row))?;
     progress.finish();
     finish(&mut dir)
 }
 
-/// Trains iterative ERL (three rounds of NEAT → DDPG) and evaluates the last actor.
-pub fn erl_iterative(args: &RunArgs) -> Result<Trained> {
-    let mut wanted = IterativeExperiment::thesis(args.seed).with_episodes(args.episodes);
-    wanted.experiment.set_task(args.task);
-    wanted.experiment.link = args.link.clone();
-    let (mut dir, exp) = RunDir::open(
-        args.dir("erl-iterative"),
-        "erl-iterative",
-        args.seed,
-        wanted,
-        args.resume,
-    )?;
-    let mut progress = args.progress("ERL-i", exp.experiment.episodes, &dir)?;
-    crate::train::iterative::train(&dir, &exp, |row| progress.episode(row))?;
-    progress.finish();
-    finish(&mut dir)
+/// Checks the settings of a run of `algorithm` with `args` without starting it.
+fn check(algorithm: Algorithm, args: &RunArgs) -> Result<()> {
+    let path = args.dir(algorithm);
+    match algorithm {
+        Algorithm::Neat => args.experiment::<NeatExperiment>(&path).map(drop),
+        Algorithm::Ddpg => args.experiment::<DdpgExperiment>(&path).map(drop),
+        Algorithm::Erl => args.experiment::<ErlExperiment>(&path).map(drop),
+        Algorithm::ErlIterative => args.experiment::<IterativeExperiment>(&path).map(drop),
+    }
+}
+
+/// Trains `algorithm` ([`train`] of its experiment type).
+pub fn train_algorithm(algorithm: Algorithm, args: &RunArgs) -> Result<Trained> {
+    match algorithm {
+        Algorithm::Neat => train::<NeatExperiment>(args),
+        Algorithm::Ddpg => train::<DdpgExperiment>(args),
+        Algorithm::Erl => train::<ErlExperiment>(args),
+        Algorithm::ErlIterative => train::<IterativeExperiment>(args),
+    }
 }
 
 /// Evaluates the agent `pick` names of the run in `run`: on the embedded simulator, one
@@ -201,7 +255,7 @@ pub fn evaluate_run(
 /// The curve of the run in `dir`: its `episodes.csv`, a mark where the phase changes and
 /// a dot for each finished selection lap.
 pub fn run_curve(label: &str, dir: &Path) -> Result<Curve> {
-    let rows = EpisodeLog::read(&dir.join("episodes.csv"))?;
+    let rows = EpisodeLog::read(&dir.join(files::EPISODES))?;
     let mut curve = curve(label, &rows);
     curve.laps = crate::selection::finished_laps(dir)?
         .into_iter()
@@ -226,18 +280,22 @@ pub fn curve(label: &str, rows: &[EpisodeRecord]) -> Curve {
     }
 }
 
+/// Evaluates the run's best agent, then writes what must not be lost (the lap table, the
+/// manifest's end) before the learning curve, whose failure is only a warning.
 fn finish(dir: &mut RunDir) -> Result<Trained> {
     let laps = evaluate_run(dir.path(), Pick::Best, &LinkSpec::Embedded, "")?;
     laptimes::write(dir.path(), &laps)
         .with_context(|| format!("cannot write the lap times in {}", dir.path().display()))?;
-    let label = run_label(dir.path())?;
-    learning_curves(
-        &dir.file("learning-curve.png"),
-        &format!("{label} on e-track-2"),
-        &[run_curve(&label, dir.path())?],
-    )
-    .map_err(|e| anyhow::anyhow!("cannot draw the learning curve: {e}"))?;
     dir.finish()?;
+    let label = run_label(dir.path())?;
+    let curve = dir.file(files::LEARNING_CURVE);
+    let drawn = run_curve(&label, dir.path()).and_then(|c| {
+        learning_curves(&curve, &format!("{label} on e-track-2"), &[c])
+            .map_err(|e| anyhow::anyhow!("{e}"))
+    });
+    if let Err(e) = drawn {
+        eprintln!("warning: cannot draw {}: {e:#}", curve.display());
+    }
     Ok(Trained {
         dir: dir.path().to_owned(),
         laps,
@@ -252,22 +310,24 @@ pub fn compare(args: &RunArgs) -> Result<Vec<LapResult>> {
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("runs/compare-seed{}", args.seed)));
+        .unwrap_or_else(|| PathBuf::from(format!("runs/compare-seed{}", args.seed())));
+    // Every learner's settings are checked before any directory is made or run started.
+    for algorithm in Algorithm::ALL {
+        let mut args = args.clone();
+        args.out = Some(out.join(algorithm.name()));
+        check(algorithm, &args).with_context(|| format!("the {} run", algorithm.name()))?;
+    }
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    type Learner = fn(&RunArgs) -> Result<Trained>;
-    let learners: [(&str, Learner); 4] = [
-        ("neat", neat),
-        ("ddpg", ddpg),
-        ("erl", erl),
-        ("erl-iterative", erl_iterative),
-    ];
     let trained: Vec<Result<Trained>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = learners
-            .iter()
-            .map(|&(name, learner)| {
+        let handles: Vec<_> = Algorithm::ALL
+            .into_iter()
+            .map(|algorithm| {
                 let mut args = args.clone();
-                args.out = Some(out.join(name));
-                scope.spawn(move || learner(&args).with_context(|| format!("the {name} run")))
+                args.out = Some(out.join(algorithm.name()));
+                scope.spawn(move || {
+                    train_algorithm(algorithm, &args)
+                        .with_context(|| format!("the {} run", algorithm.name()))
+                })
             })
             .collect();
         handles
@@ -286,51 +346,21 @@ pub fn compare(args: &RunArgs) -> Result<Vec<LapResult>> {
     let mut curves = Vec::new();
     for run in &trained {
         laps.extend(run.laps.iter().cloned());
-        curves.push(run_curve(&run_label(&run.dir)?, &run.dir)?);
+        match run_label(&run.dir).and_then(|label| run_curve(&label, &run.dir)) {
+            Ok(curve) => curves.push(curve),
+            Err(e) => eprintln!("warning: no curve for {}: {e:#}", run.dir.display()),
+        }
     }
     laptimes::write(&out, &laps)?;
-    learning_curves(
-        &out.join("learning-curves.png"),
+    let chart = out.join(files::LEARNING_CURVES);
+    if let Err(e) = learning_curves(
+        &chart,
         "NEAT, DDPG, ERL and iterative ERL on e-track-2",
         &curves,
-    )
-    .map_err(|e| anyhow::anyhow!("cannot draw the learning curves: {e}"))?;
+    ) {
+        eprintln!("warning: cannot draw {}: {e}", chart.display());
+    }
     Ok(laps)
-}
-
-/// The learners a study (`compare --seeds`) can train, by their `--learners` names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum LearnerKind {
-    /// NEAT (Appendix A).
-    Neat,
-    /// DDPG (Appendix B).
-    Ddpg,
-    /// Sequential ERL (Appendix C, then B).
-    Erl,
-    /// Iterative ERL (rounds of NEAT → DDPG).
-    ErlIterative,
-}
-
-impl LearnerKind {
-    /// The name of its run directories (`<name>-seed<S>`).
-    pub fn name(self) -> &'static str {
-        match self {
-            LearnerKind::Neat => "neat",
-            LearnerKind::Ddpg => "ddpg",
-            LearnerKind::Erl => "erl",
-            LearnerKind::ErlIterative => "erl-iterative",
-        }
-    }
-
-    /// Trains it with `args`.
-    pub fn train(self, args: &RunArgs) -> Result<Trained> {
-        match self {
-            LearnerKind::Neat => neat(args),
-            LearnerKind::Ddpg => ddpg(args),
-            LearnerKind::Erl => erl(args),
-            LearnerKind::ErlIterative => erl_iterative(args),
-        }
-    }
 }
 
 /// Many seeds of several learners: each `(learner, seed)` trained in
@@ -342,7 +372,7 @@ impl LearnerKind {
 pub fn study(
     args: &RunArgs,
     seeds: &[u64],
-    learners: &[LearnerKind],
+    learners: &[Algorithm],
     jobs: usize,
 ) -> Result<Vec<crate::study::AggregateRow>> {
     use crate::study::{SeedRun, aggregate, run_in_parallel};
@@ -351,22 +381,21 @@ pub fn study(
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs/study"));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let work: Vec<(LearnerKind, u64)> = seeds
+    let work: Vec<(Algorithm, u64)> = seeds
         .iter()
         .flat_map(|&s| learners.iter().map(move |&l| (l, s)))
         .collect();
     let results = run_in_parallel(work, jobs, |(learner, seed)| -> Result<SeedRun> {
         let dir = out.join(format!("{}-seed{seed}", learner.name()));
-        let manifest = dir.join("manifest.toml");
+        let manifest = dir.join(files::MANIFEST);
         let finished = manifest.exists()
             && RunDir::read::<toml::Value>(&dir).is_ok_and(|(m, _)| m.finished.is_some());
         if !finished {
             let mut run = args.clone();
-            run.seed = seed;
+            run.seed = Some(seed);
             run.out = Some(dir.clone());
             run.resume = manifest.exists();
-            learner
-                .train(&run)
+            train_algorithm(learner, &run)
                 .with_context(|| format!("the {} run of seed {seed}", learner.name()))?;
         }
         Ok(SeedRun {
@@ -417,7 +446,7 @@ pub fn study(
             }),
         }
     }
-    let path = out.join("learning-curves.png");
+    let path = out.join(files::LEARNING_CURVES);
     let title = format!("{} seeds, mean and range", seeds.len());
     if let Err(e) = crate::plot::seed_bands(&path, &title, &learners, crate::plot::Band::MinMax) {
         eprintln!("erl-racing: warning: cannot draw {}: {e}", path.display());

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::episode_log::EpisodeLog;
 use crate::laptimes::{LapResult, format_lap_time};
+use crate::run_dir::files;
 
 /// Seeds as `--seeds` takes them: `1-5`, `1,3,7` or a mix (`1-3,9`).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -108,14 +109,14 @@ pub fn aggregate(runs: &[SeedRun]) -> Result<Vec<AggregateRow>> {
     }
     let mut read = Vec::new();
     for run in runs {
-        let path = run.dir.join("laptimes.csv");
+        let path = run.dir.join(files::LAPTIMES_CSV);
         let laps: Vec<LapResult> = csv::Reader::from_path(&path)
             .and_then(|mut r| r.deserialize().collect())
             .with_context(|| format!("cannot read the lap table {}", path.display()))?;
         let first_lap_episode = crate::selection::finished_laps(&run.dir)?
             .first()
             .map(|&(episode, _)| episode);
-        let log = EpisodeLog::read(&run.dir.join("episodes.csv"))?;
+        let log = EpisodeLog::read(&run.dir.join(files::EPISODES))?;
         read.push(Read {
             learner: run.learner.clone(),
             laps,
@@ -215,13 +216,13 @@ pub fn markdown(rows: &[AggregateRow]) -> String {
 
 /// Writes `aggregate.md` and `aggregate.csv` into `dir`.
 pub fn write(dir: &Path, rows: &[AggregateRow]) -> Result<()> {
-    crate::atomic::write_atomic(&dir.join("aggregate.md"), markdown(rows).as_bytes())?;
+    crate::atomic::write_atomic(&dir.join(files::AGGREGATE_MD), markdown(rows).as_bytes())?;
     let mut writer = csv::Writer::from_writer(Vec::new());
     for r in rows {
         writer.serialize(r)?;
     }
     let bytes = writer.into_inner().map_err(|e| e.into_error())?;
-    crate::atomic::write_atomic(&dir.join("aggregate.csv"), &bytes)?;
+    crate::atomic::write_atomic(&dir.join(files::AGGREGATE_CSV), &bytes)?;
     Ok(())
 }
 

@@ -7,8 +7,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use ddpg_burn::FrozenActor;
 use erl_racing::episode_log::{EpisodeLog, EpisodeRecord};
 use erl_racing::run_dir::RunDir;
+use erl_racing::run_dir::files::EVALUATIONS;
 use erl_racing::saved_agent::{Pick, SavedAgent};
-use erl_racing::selection::EVALUATIONS;
 use erl_racing::train::erl::{ErlExperiment, train};
 use erl_racing::train::iterative::{self, IterativeExperiment};
 
@@ -113,7 +113,7 @@ fn erl_logs_both_stages_and_an_interrupted_run_resumes_to_the_same_run() {
 #[test]
 fn iterative_erl_runs_its_rounds_and_a_finished_run_resumes_to_nothing() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut exp = IterativeExperiment::thesis(2).with_episodes(120);
+    let mut exp = IterativeExperiment::thesis(2).with_episodes(120).unwrap();
     exp.experiment.env.termination.max_steps = Some(40);
     let path = tmp.path().join("iter");
     let (dir, exp) = RunDir::open(&path, "erl-iterative", 2, exp, false).unwrap();

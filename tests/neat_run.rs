@@ -3,7 +3,7 @@
 
 use erl_racing::episode_log::EpisodeLog;
 use erl_racing::run_dir::RunDir;
-use erl_racing::selection::EVALUATIONS;
+use erl_racing::run_dir::files::EVALUATIONS;
 use erl_racing::train::neat::{NeatExperiment, train};
 
 #[test]

@@ -3,19 +3,22 @@
 
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
 use ddpg_burn::{Actor, Ddpg, DdpgConfig, DdpgError, MlpActor, Transition};
 use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
-use crate::episode_log::EpisodeLog;
 use crate::episode_log::EpisodeRecord;
-use crate::run_dir::RunDir;
-use crate::saved_agent::FrozenPolicy;
+use crate::policy::FrozenPolicy;
+use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs};
+use crate::run_dir::{RunDir, RunDirError, files};
 use crate::selection::selection_lap;
 use crate::train::collapse::{CollapseGuard, Verdict};
-use crate::train::{Experiment, StageProgress, episode_seed, keep_logged, record};
+use crate::train::learner::{Algorithm, Learner};
+use crate::train::{
+    DDPG_STAGE as STAGE, Experiment, StageProgress, episode_seed, mismatch, record,
+};
 
 /// A DDPG experiment: the shared setup plus the hyperparameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,12 +42,33 @@ impl DdpgExperiment {
     }
 }
 
-const STAGE: &str = "ddpg";
-const CHECKPOINT: &str = "checkpoint.ddpg";
-/// The agent at the best window of returns so far, which the collapse guard restores.
-pub const GOOD: &str = "good.ddpg";
-/// The agent of the run's fastest selection lap ([`crate::selection`]), without its buffer.
-pub const BEST: &str = "best.ddpg";
+impl Learner for DdpgExperiment {
+    const ALGORITHM: Algorithm = Algorithm::Ddpg;
+
+    fn thesis(seed: u64) -> Self {
+        Self::thesis(seed)
+    }
+
+    fn experiment(&self) -> &Experiment {
+        &self.experiment
+    }
+
+    fn experiment_mut(&mut self) -> &mut Experiment {
+        &mut self.experiment
+    }
+
+    fn set_episodes(&mut self, episodes: u64) -> Result<()> {
+        if episodes == 0 {
+            bail!("ddpg needs at least 1 episode");
+        }
+        self.experiment.episodes = episodes;
+        Ok(())
+    }
+
+    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()> {
+        train(dir, self, on_episode).map(drop)
+    }
+}
 
 /// Where a DDPG stage sits in its run: ERL trains after a NEAT stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,56 +106,70 @@ pub fn train(
         exp,
         agent,
         After::NOTHING,
+        files::BEST_DDPG,
         on_episode,
         |agent, episode| {
             let mut policy = FrozenPolicy(MlpActor::freeze(agent.actor()));
-            if selection_lap(dir, &track, episode, &mut policy)? {
-                agent.save(dir.file(BEST), false)?;
-            }
+            selection_lap(dir, &track, episode, &mut policy, || {
+                crate::fault::before_foreign_write();
+                Ok(agent.save(dir.file(files::BEST_DDPG), false)?)
+            })?;
             Ok(())
         },
     )
 }
 
 /// Runs (or resumes) DDPG for `exp.experiment.episodes` episodes on any actor (ERL passes
-/// a converted genome), logging them after the episodes of earlier stages. After each
-/// checkpoint it calls `on_checkpoint(agent, episodes logged so far)`: the callers drive
-/// a selection lap there with the frozen actor evaluation uses ([`crate::selection`]) and
-/// save the agent if it was the fastest; ERL also writes the actor as a genome every
-/// time, so an unfinished run can be evaluated.
+/// a converted genome), logging them after the episodes of earlier stages. At each
+/// checkpoint the collapse guard of the task (if any) judges the episodes since the last
+/// one, saving the agent as `good.ddpg` at a new best window and restoring its networks
+/// after a collapse; then `on_checkpoint(agent, episodes logged so far)` runs: the callers
+/// drive a selection lap there with the frozen actor evaluation uses
+/// ([`crate::selection`]) and save the agent as `best_agent` if it was the fastest; ERL
+/// also writes the actor as a genome every time, so an unfinished run can be evaluated.
+/// Then the checkpoint and the progress file are written, in that order: whatever is
+/// killed, a resume redoes exactly what the last progress file does not count.
 pub fn train_actor<A: Actor>(
     dir: &RunDir,
     exp: &DdpgExperiment,
     mut agent: Ddpg<A>,
     after: After,
+    best_agent: &str,
     mut on_episode: impl FnMut(&EpisodeRecord),
     mut on_checkpoint: impl FnMut(&Ddpg<A>, u64) -> Result<()>,
 ) -> Result<Ddpg<A>> {
-    let mut progress = match StageProgress::load(dir, STAGE)? {
-        Some(progress) => {
-            agent
-                .load(dir.file(CHECKPOINT))
-                .context("cannot resume from the DDPG checkpoint")?;
-            progress
+    let schedule = Checkpoints::of(exp);
+    let mut progress = resume(dir, &mut agent, after, &schedule)?;
+    let done = progress.episodes_done;
+    let rows = check_episodes(dir, after.episodes + done, STAGE.progress, true)?;
+    let stage_rows = &rows[after.episodes as usize..];
+    let steps: u64 = stage_rows.iter().map(|r| u64::from(r.steps)).sum();
+    if progress.checkpoint_step.is_some_and(|s| s != steps) {
+        return Err(RunDirError::Disagree {
+            path: dir.file(files::EPISODES),
+            problem: format!(
+                "its DDPG rows took {steps} steps, but {} observed {}",
+                STAGE.checkpoint,
+                agent.env_steps()
+            ),
         }
-        None => StageProgress {
-            episodes_done: 0,
-            steps_done: 0,
-            wall_clock_s: 0.0,
-        },
-    };
-    keep_logged(dir, after.episodes + progress.episodes_done)?;
+        .into());
+    }
+    // The rows are the count the step budget goes by (progress files of runs from before
+    // the budget do not hold it).
+    progress.steps_done = steps;
+    let laps = schedule.checkpoints_in(stage_rows).len() as u64;
+    check_laps(dir, after.episodes + done, laps, best_agent)?;
+    let mut guard = guard_after(exp, stage_rows);
     let task = exp.experiment.task;
     let reward_scale = task.reward_scale();
     let budget = task.ddpg_step_budget(exp.experiment.episodes);
-    let schedule = Checkpoints::of(exp);
-    let mut guard = guard_after(dir, exp, after, progress.episodes_done)?;
     let mut window: Vec<f64> = Vec::new();
     let mut since_checkpoint = 0_u64;
     let mut env = exp.experiment.make_env()?;
     let mut log = dir.episode_log()?;
     let started = Instant::now();
-    for local in progress.episodes_done..exp.experiment.episodes {
+    for local in done..exp.experiment.episodes {
         if budget.is_some_and(|b| progress.steps_done >= b) {
             break;
         }
@@ -163,7 +201,7 @@ pub fn train_actor<A: Actor>(
             obs = step.observation;
         };
         let clock = after.wall_clock_s + progress.wall_clock_s;
-        let row = record(k, STAGE, &stats, started, clock);
+        let row = record(k, STAGE.name, &stats, started, clock);
         log.append(&row)?;
         on_episode(&row);
         progress.steps_done += u64::from(stats.steps);
@@ -174,24 +212,31 @@ pub fn train_actor<A: Actor>(
             since_checkpoint = 0;
             if let Some(guard) = guard.as_mut() {
                 match guard.window(&window) {
-                    Verdict::NewBest => agent.save(dir.file(GOOD), false)?,
+                    Verdict::NewBest => {
+                        crate::fault::before_foreign_write();
+                        agent.save(dir.file(files::GOOD_DDPG), false)?;
+                    }
                     Verdict::Restore => {
                         eprintln!(
-                            "ddpg: returns collapsed after episode {}; restoring the agent of \
-                             the best window ({GOOD})",
-                            after.episodes + done
+                            "ddpg: returns collapsed after episode {}; restoring the networks \
+                             of the best window ({})",
+                            after.episodes + done,
+                            files::GOOD_DDPG
                         );
-                        agent.load(dir.file(GOOD))?;
+                        agent.restore_networks(dir.file(files::GOOD_DDPG))?;
                     }
                     Verdict::Carry => {}
                 }
             }
             window.clear();
             agent.checkpoint_if_finite()?;
-            agent.save(dir.file(CHECKPOINT), true)?;
-            progress.episodes_done = done;
-            progress.save(dir, STAGE, started)?;
             on_checkpoint(&agent, after.episodes + done)?;
+            sync_logs(dir)?;
+            crate::fault::before_foreign_write();
+            agent.save(dir.file(STAGE.checkpoint), true)?;
+            progress.episodes_done = done;
+            progress.checkpoint_step = Some(agent.env_steps());
+            progress.save(dir, STAGE, started)?;
         }
     }
     Ok(agent)
@@ -229,38 +274,102 @@ impl Checkpoints {
             || self.budget.is_some_and(|b| total >= b)
             || self.every_steps.is_some_and(|s| since >= s)
     }
-}
 
-/// The collapse guard of the task (none for the thesis's text), brought to where a
-/// resumed stage stands by replaying its logged episodes through the same checkpoints.
-fn guard_after(
-    dir: &RunDir,
-    exp: &DdpgExperiment,
-    after: After,
-    episodes_done: u64,
-) -> Result<Option<CollapseGuard>> {
-    let Some(rule) = exp.experiment.task.collapse_rule() else {
-        return Ok(None);
-    };
-    let mut guard = CollapseGuard::new(rule);
-    if episodes_done > 0 {
-        let rows = EpisodeLog::read(&dir.file("episodes.csv"))?;
-        let first = after.episodes as usize;
-        let stage = rows
-            .get(first..first + episodes_done as usize)
-            .context("episodes.csv holds fewer rows than progress-ddpg.toml says")?;
-        let schedule = Checkpoints::of(exp);
-        let (mut window, mut since, mut total) = (Vec::new(), 0, 0);
-        for (i, row) in stage.iter().enumerate() {
+    /// The checkpoints a stage whose logged rows are `rows` (from its first) went through:
+    /// for each, the index of the row it followed.
+    fn checkpoints_in(&self, rows: &[EpisodeRecord]) -> Vec<usize> {
+        let (mut since, mut total) = (0, 0);
+        let mut at = Vec::new();
+        for (i, row) in rows.iter().enumerate() {
             since += u64::from(row.steps);
             total += u64::from(row.steps);
-            window.push(row.episode_return);
-            if schedule.due(i as u64 + 1, since, total) {
-                guard.window(&window);
-                window.clear();
+            if self.due(i as u64 + 1, since, total) {
+                at.push(i);
                 since = 0;
             }
         }
+        at
     }
-    Ok(Some(guard))
+}
+
+/// The collapse guard of the task (none for the thesis's text), brought to where a
+/// resumed stage stands by replaying its logged rows `stage_rows` through the same
+/// checkpoints.
+fn guard_after(exp: &DdpgExperiment, stage_rows: &[EpisodeRecord]) -> Option<CollapseGuard> {
+    let mut guard = CollapseGuard::new(exp.experiment.task.collapse_rule()?);
+    let mut first = 0;
+    for last in Checkpoints::of(exp).checkpoints_in(stage_rows) {
+        let window: Vec<f64> = stage_rows[first..=last]
+            .iter()
+            .map(|r| r.episode_return)
+            .collect();
+        guard.window(&window);
+        first = last + 1;
+    }
+    Some(guard)
+}
+
+/// Loads the checkpoint into `agent` and returns the progress to go on from. A
+/// checkpoint ahead of its progress file (the run was killed between the two writes) is
+/// taken when the rows logged up to the next checkpoint took exactly the transitions it
+/// observed (the collapse guard restores networks only, so the agent's count of
+/// transitions never goes back).
+fn resume<A: Actor>(
+    dir: &RunDir,
+    agent: &mut Ddpg<A>,
+    after: After,
+    schedule: &Checkpoints,
+) -> Result<StageProgress> {
+    let stored = StageProgress::load(dir, STAGE)?;
+    let checkpoint = dir.file(STAGE.checkpoint);
+    if !checkpoint.exists() {
+        if let Some(progress) = stored {
+            return Err(RunDirError::Disagree {
+                path: checkpoint,
+                problem: format!(
+                    "is missing, but {} says {} episodes are done",
+                    STAGE.progress, progress.episodes_done
+                ),
+            }
+            .into());
+        }
+        return Ok(StageProgress::START);
+    }
+    agent
+        .load(&checkpoint)
+        .with_context(|| format!("cannot resume from {}", checkpoint.display()))?;
+    let observed = agent.env_steps();
+    let mut progress = stored.unwrap_or(StageProgress::START);
+    match progress.checkpoint_step {
+        None => {}
+        Some(step) if step == observed => {}
+        Some(step) if step < observed => {
+            // The rows up to the next checkpoint must account for the difference.
+            let rows = logged_rows(dir)?;
+            let stage_rows: Vec<EpisodeRecord> = rows
+                .iter()
+                .skip(after.episodes as usize)
+                .take_while(|r| r.phase == STAGE.name)
+                .cloned()
+                .collect();
+            let next = schedule
+                .checkpoints_in(&stage_rows)
+                .into_iter()
+                .find(|&i| i as u64 >= progress.episodes_done);
+            let Some(last) = next else {
+                return Err(mismatch(dir, STAGE, observed, step, "transition"));
+            };
+            let steps: u64 = stage_rows[..=last].iter().map(|r| u64::from(r.steps)).sum();
+            if steps != observed {
+                return Err(mismatch(dir, STAGE, observed, step, "transition"));
+            }
+            progress.episodes_done = last as u64 + 1;
+            progress.steps_done = steps;
+            progress.wall_clock_s = stage_rows[last].wall_clock_s - after.wall_clock_s;
+            progress.checkpoint_step = Some(observed);
+            progress.save(dir, STAGE, Instant::now())?;
+        }
+        Some(step) => return Err(mismatch(dir, STAGE, observed, step, "transition")),
+    }
+    Ok(progress)
 }

@@ -9,7 +9,7 @@
 //! every DDPG checkpoint, `trained-genome.json`, the trained actor written back as a
 //! genome (so `erl-racing eval` can drive an unfinished run).
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
 use ddpg_burn::{Ddpg, DdpgConfig};
 use erl_bridge::{ConvertOptions, GenomeActor};
@@ -21,12 +21,14 @@ use crate::atomic::write_atomic;
 use crate::drawing::write_drawing;
 use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
-use crate::run_dir::RunDir;
-use crate::saved_agent::FrozenPolicy;
+use crate::policy::FrozenPolicy;
+use crate::progress::Stage;
+use crate::run_dir::{RunDir, files};
 use crate::selection::selection_lap;
 use crate::train::ddpg::{After, DdpgExperiment, train_actor};
+use crate::train::learner::{Algorithm, Learner};
 use crate::train::neat::NeatExperiment;
-use crate::train::{Experiment, StageProgress};
+use crate::train::{DDPG_STAGE, Experiment, NEAT_STAGE, StageProgress};
 
 /// A sequential ERL experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -68,9 +70,15 @@ impl ErlExperiment {
     }
 
     /// The thesis's run shortened to `episodes` in all, keeping its split (900 of 2500
-    /// to NEAT, at least one generation).
+    /// to NEAT, at least one generation); at least one generation and one DDPG episode.
     pub fn with_episodes(mut self, episodes: u64) -> Result<Self> {
         let pop = self.pop_size()?;
+        if episodes < pop + 1 {
+            bail!(
+                "erl needs at least {} episodes (one NEAT generation of {pop} genomes, then DDPG); got {episodes}",
+                pop + 1
+            );
+        }
         let neat = (episodes * 900 / 2500).max(pop);
         self.generations = (neat / pop).max(1);
         self.experiment.episodes = episodes.max(self.generations * pop);
@@ -105,10 +113,42 @@ impl ErlExperiment {
     }
 }
 
-/// The trained actor written back as a genome, at every checkpoint and at the end.
-pub const TRAINED: &str = "trained-genome.json";
-/// The trained actor of the run's fastest selection lap ([`crate::selection`]).
-pub const BEST_TRAINED: &str = "best-trained-genome.json";
+impl Learner for ErlExperiment {
+    const ALGORITHM: Algorithm = Algorithm::Erl;
+
+    fn thesis(seed: u64) -> Self {
+        Self::thesis(seed)
+    }
+
+    fn experiment(&self) -> &Experiment {
+        &self.experiment
+    }
+
+    fn experiment_mut(&mut self) -> &mut Experiment {
+        &mut self.experiment
+    }
+
+    fn set_episodes(&mut self, episodes: u64) -> Result<()> {
+        *self = self.clone().with_episodes(episodes)?;
+        Ok(())
+    }
+
+    fn stages(&self) -> Result<Vec<Stage>> {
+        let neat_episodes = self.neat_stage()?.experiment.episodes;
+        Ok(vec![
+            Stage::new(NEAT_STAGE.name, "NEAT", neat_episodes),
+            Stage::new(
+                DDPG_STAGE.name,
+                "DDPG",
+                self.experiment.episodes.saturating_sub(neat_episodes),
+            ),
+        ])
+    }
+
+    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()> {
+        train(dir, self, on_episode).map(drop)
+    }
+}
 
 /// Runs (or resumes) both stages in `dir`.
 pub fn train(
@@ -118,18 +158,18 @@ pub fn train(
 ) -> Result<ErlResult> {
     let neat = exp.neat_stage()?;
     let evolved = crate::train::neat::train(dir, &neat, &mut on_episode)?;
-    let neat_done = StageProgress::load(dir, crate::train::neat::STAGE)?
+    let neat_done = StageProgress::load(dir, NEAT_STAGE)?
         .context("the NEAT stage finished without writing its progress")?;
     let config = Config::from_str(&exp.neat_ini)?;
     let actor = GenomeActor::from_genome(&evolved, &config.genome, exp.convert, &Device::flex())
         .context("cannot convert the evolved genome into an actor")?;
     let layering = &actor.structure().layering;
     write_atomic(
-        &dir.file("actor.txt"),
+        &dir.file(files::ACTOR_TXT),
         erl_bridge::describe(layering, &evolved).as_bytes(),
     )?;
     write_drawing(
-        &dir.file("actor.dot"),
+        &dir.file(files::ACTOR_DOT),
         &erl_bridge::to_dot(layering, &evolved),
     )?;
     let after = After {
@@ -141,16 +181,19 @@ pub fn train(
             .actor()
             .to_genome()
             .context("cannot write the trained actor back as a genome")?;
-        genome_file::write(&dir.file(TRAINED), &trained)?;
+        genome_file::write(&dir.file(files::TRAINED_GENOME), &trained)?;
         Ok(trained)
     };
     let track = Track::builtin(&exp.experiment.track)?;
     let on_checkpoint = |agent: &Ddpg<GenomeActor>, episode: u64| -> Result<()> {
         let trained = write_trained(agent)?;
         let mut policy = FrozenPolicy(agent.actor().to_frozen());
-        if selection_lap(dir, &track, episode, &mut policy)? {
-            genome_file::write(&dir.file(BEST_TRAINED), &trained)?;
-        }
+        selection_lap(dir, &track, episode, &mut policy, || {
+            Ok(genome_file::write(
+                &dir.file(files::BEST_TRAINED_GENOME),
+                &trained,
+            )?)
+        })?;
         Ok(())
     };
     let agent = train_actor(
@@ -158,6 +201,7 @@ pub fn train(
         &exp.ddpg_stage(neat_done.episodes_done),
         Ddpg::new(actor, exp.ddpg.clone()),
         after,
+        files::BEST_TRAINED_GENOME,
         on_episode,
         on_checkpoint,
     )?;

@@ -5,6 +5,7 @@
 //! - [`erl`]: sequential ERL (thesis §3.5, Appendix C then B): NEAT, convert, DDPG.
 //! - [`iterative`]: iterative ERL (the thesis's future work), round after round.
 //! - [`collapse`]: the DDPG stages' collapse guard.
+//! - [`learner`]: the table of the four: names, command-line settings, training.
 //!
 //! A stage (`neat`, `ddpg`) keeps `checkpoint.<stage>` and `progress-<stage>.toml`, so an
 //! ERL run holds both side by side and resumes in whichever stage it stopped.
@@ -13,6 +14,7 @@ pub mod collapse;
 pub mod ddpg;
 pub mod erl;
 pub mod iterative;
+pub mod learner;
 pub mod neat;
 
 use std::time::Instant;
@@ -24,9 +26,9 @@ use scr_sim::world::SimConfig;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
-use crate::episode_log::{EpisodeLog, EpisodeRecord};
+use crate::episode_log::EpisodeRecord;
 use crate::link::LinkSpec;
-use crate::run_dir::RunDir;
+use crate::run_dir::{RunDir, RunDirError, files};
 use crate::task::TaskPreset;
 
 /// What every experiment shares: where it trains, how long, and the task.
@@ -107,7 +109,33 @@ pub fn udp_config(host_port: &str) -> Result<UdpConfig, scr_env::EnvError> {
     })
 }
 
-/// How far a stage got: written after each of its checkpoints.
+/// A stage of a run: its rows' phase and its two files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Stage {
+    /// The phase of its rows in `episodes.csv`.
+    pub(crate) name: &'static str,
+    /// The learner's state.
+    pub(crate) checkpoint: &'static str,
+    /// Its [`StageProgress`].
+    pub(crate) progress: &'static str,
+}
+
+/// NEAT, alone or as ERL's first stage.
+pub(crate) const NEAT_STAGE: Stage = Stage {
+    name: "neat",
+    checkpoint: files::CHECKPOINT_NEAT,
+    progress: files::PROGRESS_NEAT,
+};
+
+/// DDPG, alone or as ERL's second stage.
+pub(crate) const DDPG_STAGE: Stage = Stage {
+    name: "ddpg",
+    checkpoint: files::CHECKPOINT_DDPG,
+    progress: files::PROGRESS_DDPG,
+};
+
+/// How far a stage got: written after each of its checkpoints, the run's commit point (a
+/// resumed run continues from the last one, see [`crate::run_dir::resume`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub(crate) struct StageProgress {
     /// Episodes of this stage whose results are in the checkpoint and in `episodes.csv`.
@@ -117,12 +145,25 @@ pub(crate) struct StageProgress {
     pub(crate) steps_done: u64,
     /// Wall-clock seconds spent in this stage over all sessions.
     pub(crate) wall_clock_s: f64,
+    /// Where the checkpoint that goes with it stands (NEAT: its generation; DDPG: the
+    /// transitions observed), so a checkpoint written just before a kill is recognised.
+    /// Absent in progress files of older runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) checkpoint_step: Option<u64>,
 }
 
 impl StageProgress {
+    /// Nothing done yet.
+    pub(crate) const START: Self = Self {
+        episodes_done: 0,
+        steps_done: 0,
+        wall_clock_s: 0.0,
+        checkpoint_step: Some(0),
+    };
+
     /// The stage's progress in `dir`, or `None` when the stage has not checkpointed yet.
-    pub(crate) fn load(dir: &RunDir, stage: &str) -> anyhow::Result<Option<Self>> {
-        let path = dir.file(&format!("progress-{stage}.toml"));
+    pub(crate) fn load(dir: &RunDir, stage: Stage) -> anyhow::Result<Option<Self>> {
+        let path = dir.file(stage.progress);
         match std::fs::read_to_string(&path) {
             Ok(text) => Ok(Some(
                 toml::from_str(&text).with_context(|| format!("{}", path.display()))?,
@@ -133,27 +174,32 @@ impl StageProgress {
     }
 
     /// Writes the progress atomically, adding the time of this invocation.
-    pub(crate) fn save(&self, dir: &RunDir, stage: &str, session: Instant) -> anyhow::Result<()> {
+    pub(crate) fn save(&self, dir: &RunDir, stage: Stage, session: Instant) -> anyhow::Result<()> {
         let now = Self {
             wall_clock_s: self.wall_clock_s + session.elapsed().as_secs_f64(),
             ..*self
         };
-        write_atomic(
-            &dir.file(&format!("progress-{stage}.toml")),
-            toml::to_string(&now)?.as_bytes(),
-        )?;
+        write_atomic(&dir.file(stage.progress), toml::to_string(&now)?.as_bytes())?;
         Ok(())
     }
 }
 
-/// Drops the rows of `episodes.csv` after the first `rows` (episodes run after the last
-/// checkpoint, which a resumed run runs again).
-pub(crate) fn keep_logged(dir: &RunDir, rows: u64) -> anyhow::Result<()> {
-    let path = dir.file("episodes.csv");
-    if path.exists() {
-        EpisodeLog::truncate(&path, rows as usize)?;
+/// A checkpoint and its progress file that do not belong together.
+pub(crate) fn mismatch(
+    dir: &RunDir,
+    stage: Stage,
+    checkpoint: u64,
+    progress: u64,
+    unit: &str,
+) -> anyhow::Error {
+    RunDirError::Disagree {
+        path: dir.file(stage.progress),
+        problem: format!(
+            "records the checkpoint at {unit} {progress}, but {} is at {unit} {checkpoint}",
+            stage.checkpoint
+        ),
     }
-    Ok(())
+    .into()
 }
 
 /// Seed of episode `k` of a run seeded `seed`: unrelated seeds for nearby episodes

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use neat_core::{Config, Genome, Population};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -13,9 +13,13 @@ use crate::drawing::write_drawing;
 use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
 use crate::policy::{NetworkPolicy, Policy};
-use crate::run_dir::RunDir;
+use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs};
+use crate::run_dir::{RunDir, RunDirError, files};
 use crate::selection::selection_lap;
-use crate::train::{Experiment, StageProgress, episode_seed, keep_logged, record};
+use crate::train::learner::{Algorithm, Learner};
+use crate::train::{
+    Experiment, NEAT_STAGE as STAGE, StageProgress, episode_seed, mismatch, record,
+};
 
 /// A NEAT experiment: the shared setup plus the neat-python INI config, stored verbatim.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -42,11 +46,39 @@ impl NeatExperiment {
     }
 }
 
-/// The stage's name: its rows' phase, `checkpoint.neat`, `progress-neat.toml`.
-pub(crate) const STAGE: &str = "neat";
-const CHECKPOINT: &str = "checkpoint.neat";
-/// The genome of the run's fastest selection lap.
-pub const BEST_LAP: &str = "best-lap-genome.json";
+impl Learner for NeatExperiment {
+    const ALGORITHM: Algorithm = Algorithm::Neat;
+
+    fn thesis(seed: u64) -> Self {
+        Self::thesis(seed)
+    }
+
+    fn experiment(&self) -> &Experiment {
+        &self.experiment
+    }
+
+    fn experiment_mut(&mut self) -> &mut Experiment {
+        &mut self.experiment
+    }
+
+    fn set_episodes(&mut self, episodes: u64) -> Result<()> {
+        let pop = Config::from_str(&self.neat_ini)
+            .context("the NEAT config")?
+            .neat
+            .pop_size as u64;
+        if episodes < pop {
+            bail!(
+                "neat needs at least {pop} episodes (one generation of {pop} genomes); got {episodes}"
+            );
+        }
+        self.experiment.episodes = episodes;
+        Ok(())
+    }
+
+    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()> {
+        train(dir, self, on_episode).map(drop)
+    }
+}
 
 /// Runs (or resumes) NEAT in `dir`; calls `on_episode` for every logged episode; returns
 /// the best genome found. Writes `best-genome.json` and `best-genome.dot` as it improves.
@@ -58,25 +90,18 @@ pub fn train(
     let config = Config::from_str(&exp.neat_ini).context("the NEAT config in config.toml")?;
     let pop_size = config.neat.pop_size as u64;
     let generations = exp.experiment.episodes / pop_size.max(1);
-    let (mut population, mut progress) = match StageProgress::load(dir, STAGE)? {
-        Some(progress) => (
-            Population::restore_checkpoint(dir.file(CHECKPOINT))
-                .context("cannot resume from the NEAT checkpoint")?,
-            progress,
-        ),
-        None => (
-            Population::new(config.clone(), exp.experiment.seed),
-            StageProgress {
-                episodes_done: 0,
-                steps_done: 0,
-                wall_clock_s: 0.0,
-            },
-        ),
-    };
+    let (mut population, mut progress) = resume(dir, &config, exp.experiment.seed)?;
+    let done = population.generation() as u64;
     // Rows after the checkpoint are run again; once the stage is over, the rows after it
     // belong to a later stage (ERL's DDPG) and stay.
-    if (population.generation() as u64) < generations {
-        keep_logged(dir, progress.episodes_done)?;
+    check_episodes(
+        dir,
+        progress.episodes_done,
+        STAGE.progress,
+        done < generations,
+    )?;
+    if exp.selection_laps {
+        check_laps(dir, progress.episodes_done, done, files::BEST_LAP_GENOME)?;
     }
     let mut log = dir.episode_log()?;
     let started = Instant::now();
@@ -126,7 +151,7 @@ pub fn train(
             return Err(e.context("a NEAT episode failed"));
         }
         for (episode, stats) in &finished {
-            let row = record(*episode, STAGE, stats, started, progress.wall_clock_s);
+            let row = record(*episode, STAGE.name, stats, started, progress.wall_clock_s);
             log.append(&row)?;
             on_episode(&row);
         }
@@ -135,24 +160,73 @@ pub fn train(
             && best.as_ref().is_none_or(|b| champion.fitness > b.fitness)
         {
             best = Some(champion.clone());
-            genome_file::write(&dir.file("best-genome.json"), champion)?;
+            genome_file::write(&dir.file(files::BEST_GENOME), champion)?;
             let dot = neat_core::dot::to_dot(champion, &config.genome, &Default::default());
-            write_drawing(&dir.file("best-genome.dot"), &dot)?;
+            write_drawing(&dir.file(files::BEST_GENOME_DOT), &dot)?;
         }
-        population.save_checkpoint(dir.file(CHECKPOINT))?;
-        progress.save(dir, STAGE, started)?;
+        // The selection lap before the checkpoint: a run killed in between drives it
+        // again on resume, so no lap is lost.
         if exp.selection_laps
             && let Some(genome) = &generation_best
         {
             let mut policy = NetworkPolicy::new(genome, &config)?;
-            if selection_lap(dir, &track, progress.episodes_done, &mut policy)? {
-                genome_file::write(&dir.file(BEST_LAP), genome)?;
+            selection_lap(dir, &track, progress.episodes_done, &mut policy, || {
+                genome_file::write(&dir.file(files::BEST_LAP_GENOME), genome)?;
                 let dot = neat_core::dot::to_dot(genome, &config.genome, &Default::default());
-                write_drawing(&dir.file("best-lap-genome.dot"), &dot)?;
-            }
+                write_drawing(&dir.file(files::BEST_LAP_GENOME_DOT), &dot)?;
+                Ok(())
+            })?;
         }
+        sync_logs(dir)?;
+        crate::fault::before_foreign_write();
+        population.save_checkpoint(dir.file(STAGE.checkpoint))?;
+        progress.checkpoint_step = Some(population.generation() as u64);
+        progress.save(dir, STAGE, started)?;
     }
     best.context("no generation was evaluated: --episodes is smaller than the population size")
+}
+
+/// The population and progress to go on from: a new population, or the checkpoint with
+/// its progress. A checkpoint one generation ahead of its progress file (the run was killed
+/// between the two writes) is taken with the rows of that generation, all logged before it.
+fn resume(dir: &RunDir, config: &Config, seed: u64) -> Result<(Population, StageProgress)> {
+    let stored = StageProgress::load(dir, STAGE)?;
+    let checkpoint = dir.file(STAGE.checkpoint);
+    if !checkpoint.exists() {
+        if let Some(progress) = stored {
+            return Err(RunDirError::Disagree {
+                path: checkpoint,
+                problem: format!(
+                    "is missing, but {} says {} episodes are done",
+                    STAGE.progress, progress.episodes_done
+                ),
+            }
+            .into());
+        }
+        return Ok((Population::new(config.clone(), seed), StageProgress::START));
+    }
+    let population = Population::restore_checkpoint(&checkpoint)
+        .with_context(|| format!("cannot resume from {}", checkpoint.display()))?;
+    let generation = population.generation() as u64;
+    let mut progress = stored.unwrap_or(StageProgress::START);
+    match progress.checkpoint_step {
+        // Written by an older version, without the step: trusted as it is.
+        None => {}
+        Some(step) if step == generation => {}
+        Some(step) if step + 1 == generation => {
+            let rows = logged_rows(dir)?;
+            let new = &rows[(progress.episodes_done as usize).min(rows.len())..];
+            if new.is_empty() || new.iter().any(|r| r.phase != STAGE.name) {
+                return Err(mismatch(dir, STAGE, generation, step, "generation"));
+            }
+            progress.episodes_done = rows.len() as u64;
+            progress.wall_clock_s = new.last().map_or(progress.wall_clock_s, |r| r.wall_clock_s);
+            progress.checkpoint_step = Some(generation);
+            progress.save(dir, STAGE, Instant::now())?;
+        }
+        Some(step) => return Err(mismatch(dir, STAGE, generation, step, "generation")),
+    }
+    Ok((population, progress))
 }
 
 /// One episode of `genome` with the start position of episode `k`.

@@ -1,0 +1,123 @@
+//! The table of learners: each experiment type says its algorithm's name, how the command
+//! line's settings reach its config, and how it trains; the CLI, the examples and
+//! `compare` go through this one table.
+
+use anyhow::Result;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::episode_log::EpisodeRecord;
+use crate::link::LinkSpec;
+use crate::progress::Stage;
+use crate::run_dir::RunDir;
+use crate::task::TaskPreset;
+use crate::train::Experiment;
+
+/// The four learners, as `erl-racing train` names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Algorithm {
+    /// NEAT (thesis Appendix A).
+    Neat,
+    /// DDPG (thesis Appendix B).
+    Ddpg,
+    /// Sequential ERL (thesis Appendix C, then B).
+    Erl,
+    /// Iterative ERL: rounds of NEAT → DDPG (the thesis's future work).
+    ErlIterative,
+}
+
+impl Algorithm {
+    /// Every learner, in the order of the thesis's tables.
+    pub const ALL: [Self; 4] = [Self::Neat, Self::Ddpg, Self::Erl, Self::ErlIterative];
+
+    /// The name in `manifest.toml` and in default run directories (`erl-iterative`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Neat => "neat",
+            Self::Ddpg => "ddpg",
+            Self::Erl => "erl",
+            Self::ErlIterative => "erl-iterative",
+        }
+    }
+
+    /// The name in lap-time tables and charts (`ERL-iter`).
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Neat => "NEAT",
+            Self::Ddpg => "DDPG",
+            Self::Erl => "ERL",
+            Self::ErlIterative => "ERL-iter",
+        }
+    }
+
+    /// The algorithm a manifest names.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|a| a.name() == name)
+    }
+}
+
+/// One setting the command line can give a run; each flag of `RunArgs` is one of these.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Setting {
+    /// `--episodes`: training episodes in all.
+    Episodes(u64),
+    /// `--link`: where the car drives.
+    Link(LinkSpec),
+    /// `--task`: the racing task's preset (its environment with it).
+    Task(TaskPreset),
+}
+
+/// An experiment type: its config as `config.toml` stores it, and its training.
+pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Sync {
+    /// Which learner this is.
+    const ALGORITHM: Algorithm;
+
+    /// The thesis's run of this learner with master seed `seed`.
+    fn thesis(seed: u64) -> Self;
+
+    /// The shared part: track, episodes, seed, link, task.
+    fn experiment(&self) -> &Experiment;
+
+    /// The same, to change.
+    fn experiment_mut(&mut self) -> &mut Experiment;
+
+    /// Sets the run to `episodes` episodes in all, keeping the thesis's proportions; fails
+    /// with the smallest count it can run when `episodes` is too few.
+    fn set_episodes(&mut self, episodes: u64) -> Result<()>;
+
+    /// Applies one command-line setting.
+    fn apply(&mut self, setting: &Setting) -> Result<()> {
+        match setting {
+            Setting::Episodes(episodes) => self.set_episodes(*episodes),
+            Setting::Link(link) => {
+                self.experiment_mut().link = link.clone();
+                Ok(())
+            }
+            Setting::Task(task) => {
+                self.experiment_mut().set_task(*task);
+                Ok(())
+            }
+        }
+    }
+
+    /// The stages the progress bar shows one at a time (none: the run is one stage).
+    fn stages(&self) -> Result<Vec<Stage>> {
+        Ok(Vec::new())
+    }
+
+    /// Runs (or resumes) the training in `dir`, calling `on_episode` for every logged row.
+    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for a in Algorithm::ALL {
+            assert_eq!(Algorithm::from_name(a.name()), Some(a));
+        }
+        assert_eq!(Algorithm::from_name("erl-iter"), None);
+    }
+}
