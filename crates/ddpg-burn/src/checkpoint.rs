@@ -106,17 +106,46 @@ impl<A: Actor> Ddpg<A> {
     /// current buffer is kept.
     pub fn load(&mut self, path: impl AsRef<Path>) -> Result<(), DdpgError> {
         let path = path.as_ref();
+        let mut file = self.read_file(path)?;
+        self.install_networks(path, &mut file)?;
+        self.noise.set_state(&file.noise);
+        self.sampling = file.sampling.restore();
+        self.env_steps = file.env_steps;
+        self.updates = file.updates;
+        if let Some(buffer) = file.buffer {
+            self.buffer = buffer;
+        }
+        self.config = file.config;
+        self.last_good = None;
+        Ok(())
+    }
+
+    /// Replace only the four networks and both Adam states with those saved at `path`,
+    /// keeping everything else: the step and update counters, the replay buffer, the
+    /// exploration noise (and so its decay) and the minibatch RNG. A learner that falls
+    /// back to an earlier, better policy thus keeps counting the transitions it has
+    /// observed and goes on exploring and sampling where it is, as
+    /// [`rollback`](Self::rollback) does from memory. The rollback snapshot is dropped:
+    /// it holds the networks given up.
+    pub fn restore_networks(&mut self, path: impl AsRef<Path>) -> Result<(), DdpgError> {
+        let path = path.as_ref();
+        let mut file = self.read_file(path)?;
+        self.install_networks(path, &mut file)?;
+        self.last_good = None;
+        Ok(())
+    }
+
+    /// The checked contents of the file at `path`, of this agent's widths.
+    fn read_file(&self, path: &Path) -> Result<AgentFile, DdpgError> {
         let bytes = fs::read(path).map_err(|source| DdpgError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        let bad = |detail: String| DdpgError::Format {
-            path: path.to_path_buf(),
-            detail,
-        };
         let payload = unframe(path, &bytes)?;
-        let file: AgentFile =
-            postcard::from_bytes(payload).map_err(|e| bad(format!("decoding the agent: {e}")))?;
+        let file: AgentFile = postcard::from_bytes(payload).map_err(|e| DdpgError::Format {
+            path: path.to_path_buf(),
+            detail: format!("decoding the agent: {e}"),
+        })?;
         let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
         if (file.obs_dim, file.act_dim) != (obs, act) {
             return Err(DdpgError::Shape {
@@ -127,6 +156,16 @@ impl<A: Actor> Ddpg<A> {
                 act,
             });
         }
+        Ok(file)
+    }
+
+    /// Loads the networks and optimizer states of `file` (read from `path`); on an error
+    /// the agent is unchanged.
+    fn install_networks(&mut self, path: &Path, file: &mut AgentFile) -> Result<(), DdpgError> {
+        let bad = |detail: String| DdpgError::Format {
+            path: path.to_path_buf(),
+            detail,
+        };
         fn load_module<M: Module>(m: M, bytes: Vec<u8>, what: &str) -> Result<M, String> {
             let record = ModuleRecord::from_bytes(Bytes::from_bytes_vec(bytes))
                 .map_err(|e| format!("decoding {what}: {e}"))?;
@@ -139,32 +178,30 @@ impl<A: Actor> Ddpg<A> {
                 .map(OptimizerSlot)
                 .map_err(|e| bad(format!("loading {what}: {e}")))
         };
-        let actor = load_module(self.actor.clone(), file.actor, "actor").map_err(bad)?;
-        let critic = load_module(self.critic.clone(), file.critic, "critic").map_err(bad)?;
-        let target_actor =
-            load_module(self.target_actor.clone(), file.target_actor, "target actor")
-                .map_err(bad)?;
+        let take = std::mem::take;
+        let actor = load_module(self.actor.clone(), take(&mut file.actor), "actor").map_err(bad)?;
+        let critic =
+            load_module(self.critic.clone(), take(&mut file.critic), "critic").map_err(bad)?;
+        let target_actor = load_module(
+            self.target_actor.clone(),
+            take(&mut file.target_actor),
+            "target actor",
+        )
+        .map_err(bad)?;
         let target_critic = load_module(
             self.target_critic.clone(),
-            file.target_critic,
+            take(&mut file.target_critic),
             "target critic",
         )
         .map_err(bad)?;
-        self.actor_optim = load_optim(file.actor_optim, "actor optimizer")?;
-        self.critic_optim = load_optim(file.critic_optim, "critic optimizer")?;
+        let actor_optim = load_optim(take(&mut file.actor_optim), "actor optimizer")?;
+        let critic_optim = load_optim(take(&mut file.critic_optim), "critic optimizer")?;
+        self.actor_optim = actor_optim;
+        self.critic_optim = critic_optim;
         self.actor = actor;
         self.critic = critic;
         self.target_actor = target_actor;
         self.target_critic = target_critic;
-        self.noise.set_state(&file.noise);
-        self.sampling = file.sampling.restore();
-        self.env_steps = file.env_steps;
-        self.updates = file.updates;
-        if let Some(buffer) = file.buffer {
-            self.buffer = buffer;
-        }
-        self.config = file.config;
-        self.last_good = None;
         Ok(())
     }
 }

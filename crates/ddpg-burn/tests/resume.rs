@@ -209,3 +209,41 @@ fn a_failed_save_leaves_no_temporary_file_and_the_old_file_intact() {
     assert_eq!(files_in(dir.path()), ["blocked", "checkpoint.ddpg"]);
     assert_eq!(std::fs::read(&path).unwrap(), good);
 }
+
+#[test]
+fn restore_networks_brings_back_the_networks_and_keeps_counters_buffer_and_noise() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("good.ddpg");
+    let mut agent = agent();
+    train(&mut agent, &mut Pendulum::new(), 400, |_| {}).unwrap();
+    agent.save(&good, false).unwrap();
+    let saved = state(&agent);
+    train(&mut agent, &mut Pendulum::new(), 400, |_| {}).unwrap();
+    let (steps, updates, buffered, noise) = (
+        agent.env_steps(),
+        agent.updates(),
+        agent.buffer().len(),
+        agent.noise_scale(),
+    );
+    assert_ne!(state(&agent), saved, "training moved the networks");
+
+    agent.restore_networks(&good).unwrap();
+    assert_eq!(state(&agent), saved);
+    assert_eq!(agent.env_steps(), steps);
+    assert_eq!(agent.updates(), updates);
+    assert_eq!(agent.buffer().len(), buffered);
+    assert_eq!(agent.noise_scale().to_bits(), noise.to_bits());
+    // `load` of the same file rewinds the counters: the two really differ.
+    agent.load(&good).unwrap();
+    assert_eq!(agent.env_steps(), 400);
+
+    // A file of other widths is refused and leaves the networks as they were.
+    let other = dir.path().join("other.ddpg");
+    Ddpg::mlp(4, 1, config(), &Device::flex())
+        .save(&other, false)
+        .unwrap();
+    let before = state(&agent);
+    let err = agent.restore_networks(&other).unwrap_err().to_string();
+    assert!(err.contains("other.ddpg"), "{err}");
+    assert_eq!(state(&agent), before);
+}
