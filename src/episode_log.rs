@@ -54,11 +54,14 @@ pub enum EpisodeLogError {
     },
 }
 
-/// An append-only CSV log; every row is flushed to the OS so an interrupted run keeps it.
+/// An append-only CSV log; every row goes to the OS in one write as it is appended, so an
+/// interrupted run keeps it ([`EpisodeLog::sync`] makes the rows durable).
 #[derive(Debug)]
 pub struct EpisodeLog {
     path: PathBuf,
-    writer: csv::Writer<File>,
+    file: File,
+    /// Whether the next row is the file's first and carries the header.
+    header: bool,
     rows: u64,
 }
 
@@ -80,25 +83,42 @@ impl EpisodeLog {
             .append(true)
             .open(&path)
             .map_err(io)?;
-        let writer = csv::WriterBuilder::new()
-            .has_headers(rows == 0 && file.metadata().map_err(io)?.len() == 0)
-            .from_writer(file);
-        Ok(Self { path, writer, rows })
+        let header = rows == 0 && file.metadata().map_err(io)?.len() == 0;
+        Ok(Self {
+            path,
+            file,
+            header,
+            rows,
+        })
     }
 
-    /// Appends one row and flushes it.
+    /// Appends one row (with the header, if it is the file's first) in one write.
     pub fn append(&mut self, record: &EpisodeRecord) -> Result<(), EpisodeLogError> {
         let csv = |source| EpisodeLogError::Csv {
             path: self.path.clone(),
             source,
         };
-        self.writer.serialize(record).map_err(csv)?;
-        self.writer.flush().map_err(|source| EpisodeLogError::Io {
+        let mut row = csv::WriterBuilder::new()
+            .has_headers(self.header)
+            .from_writer(Vec::new());
+        row.serialize(record).map_err(csv)?;
+        let io = |source| EpisodeLogError::Io {
             path: self.path.clone(),
             source,
-        })?;
+        };
+        let bytes = row.into_inner().map_err(|e| io(e.into_error()))?;
+        crate::fault::append_row(&mut self.file, &bytes).map_err(io)?;
+        self.header = false;
         self.rows += 1;
         Ok(())
+    }
+
+    /// Makes the rows appended so far durable (before a checkpoint that counts them).
+    pub fn sync(&self) -> Result<(), EpisodeLogError> {
+        self.file.sync_data().map_err(|source| EpisodeLogError::Io {
+            path: self.path.clone(),
+            source,
+        })
     }
 
     /// Rows in the file, including those written before this process opened it.

@@ -20,12 +20,14 @@
 //! - [`trace`]: one lap step by step, as CSV and as a driving picture.
 //! - [`drive`]: the reference bot's races (`erl-racing drive`).
 //! - [`atomic`]: writes that must not be lost.
+//! - [`fault`]: the injected crash the kill-and-resume tests use.
 
 pub mod atomic;
 pub mod drawing;
 pub mod drive;
 pub mod episode_log;
 pub mod evaluate;
+pub mod fault;
 pub mod genome_file;
 pub mod laptimes;
 pub mod link;
