@@ -1,0 +1,142 @@
+//! The command line refuses what it cannot run before it makes a directory, says what
+//! was wrong in one line, and never loses results to a plot.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use erl_racing::run_dir::{Manifest, RunDir, files};
+use erl_racing::train::neat::NeatExperiment;
+
+fn erl_racing(args: &[&str], out: Option<&Path>) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_erl-racing"));
+    command.args(args);
+    if let Some(out) = out {
+        command.arg("--out").arg(out);
+    }
+    command.output().unwrap()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn too_few_episodes_are_refused_before_a_directory_is_made() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (algorithm, episodes, least) in [
+        ("neat", "0", "at least 30"),
+        ("ddpg", "0", "at least 1"),
+        ("erl", "1", "at least 31"),
+        ("erl-iterative", "60", "at least 93"),
+    ] {
+        let dir = tmp.path().join(algorithm);
+        let out = erl_racing(&["train", algorithm, "--episodes", episodes], Some(&dir));
+        assert!(!out.status.success());
+        let message = stderr(&out);
+        assert!(message.contains(least), "{algorithm}: {message}");
+        assert_eq!(message.lines().count(), 1, "{message}");
+        assert!(!dir.exists(), "{algorithm} made {}", dir.display());
+    }
+}
+
+fn small_neat_run(path: &Path) {
+    let mut exp = NeatExperiment::thesis(3);
+    exp.experiment.episodes = 30;
+    exp.experiment.env.termination.max_steps = Some(30);
+    RunDir::open(path, "neat", 3, exp, false).unwrap();
+}
+
+#[test]
+fn resume_refuses_another_algorithm_and_contradicting_flags() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    small_neat_run(&run);
+    let out = erl_racing(&["train", "ddpg", "--resume"], Some(&run));
+    let message = stderr(&out);
+    assert!(!out.status.success());
+    assert!(
+        message.contains("holds a neat run") && message.contains("manifest.toml"),
+        "{message}"
+    );
+    let out = erl_racing(
+        &[
+            "train",
+            "neat",
+            "--resume",
+            "--episodes",
+            "90",
+            "--seed",
+            "4",
+        ],
+        Some(&run),
+    );
+    let message = stderr(&out);
+    assert!(!out.status.success());
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains("config.toml")
+            && message.contains("--episodes 90")
+            && message.contains("--seed 4"),
+        "{message}"
+    );
+    // The stored values themselves agree.
+    let out = erl_racing(
+        &[
+            "train",
+            "neat",
+            "--resume",
+            "--quiet",
+            "--episodes",
+            "30",
+            "--seed",
+            "3",
+        ],
+        Some(&run),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
+#[test]
+fn a_plot_that_fails_is_a_warning_after_the_results_are_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    small_neat_run(&run);
+    // A directory where the picture should go: drawing it must fail.
+    std::fs::create_dir_all(run.join(files::LEARNING_CURVE).join("in-the-way")).unwrap();
+    let out = erl_racing(&["train", "neat", "--resume", "--quiet"], Some(&run));
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("warning: cannot draw"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("| Track |"));
+    assert!(run.join(files::LAPTIMES_MD).exists());
+    let (manifest, _): (Manifest, toml::Value) = RunDir::read(&run).unwrap();
+    assert!(
+        manifest.finished.is_some(),
+        "the manifest is marked finished"
+    );
+}
+
+#[test]
+fn drive_checks_its_tracks_before_the_table_and_says_so_once() {
+    let out = erl_racing(&["drive", "--bot", "--track", "nowhere"], None);
+    assert!(!out.status.success());
+    assert!(out.stdout.is_empty(), "no table header before the error");
+    let message = stderr(&out);
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert_eq!(message.matches("nowhere").count(), 1, "{message}");
+}
+
+#[test]
+fn an_os_error_is_printed_once_and_a_failed_import_writes_no_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let json = tmp.path().join("track.json");
+    let missing = tmp.path().join("missing.xml");
+    let out = erl_racing(&["import-track", missing.to_str().unwrap()], Some(&json));
+    assert!(!out.status.success());
+    let message = stderr(&out);
+    assert_eq!(message.matches("os error 2").count(), 1, "{message}");
+    assert!(!json.exists(), "a failed import leaves no output file");
+}

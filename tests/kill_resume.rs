@@ -1,0 +1,227 @@
+//! Runs killed anywhere resume to the run they would have been: short NEAT, DDPG and ERL
+//! runs (and an iterative ERL run) of the `erl-racing` binary are stopped at about 20
+//! moments spread over each run, as abruptly as `kill -9` (the injected fault of
+//! `erl_racing::fault`, which also leaves a torn CSV row when it hits one), then resumed
+//! with `--resume`; every file of each resumed run equals the uninterrupted run's, wall
+//! clocks and the manifest's session count aside.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::Command;
+
+use erl_racing::episode_log::{EpisodeLog, EpisodeRecord};
+use erl_racing::fault::{EXIT_AT_WRITE, EXIT_CODE};
+use erl_racing::run_dir::{RunDir, files};
+use erl_racing::train::ddpg::DdpgExperiment;
+use erl_racing::train::erl::ErlExperiment;
+use erl_racing::train::iterative::IterativeExperiment;
+use erl_racing::train::neat::NeatExperiment;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+const MAX_STEPS: u32 = 40;
+
+fn small_population(ini: &str, pop: usize) -> String {
+    ini.lines()
+        .map(|line| {
+            if line.trim_start().starts_with("pop_size") {
+                format!("pop_size = {pop}")
+            } else {
+                line.to_owned()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn small_ddpg(ddpg: &mut ddpg_burn::DdpgConfig) {
+    ddpg.hidden = [16, 16];
+    ddpg.batch_size = 16;
+    ddpg.learning_starts = 32;
+}
+
+fn neat() -> NeatExperiment {
+    let mut exp = NeatExperiment::thesis(5);
+    exp.neat_ini = small_population(&exp.neat_ini, 6);
+    exp.experiment.episodes = 18; // three generations of six
+    exp.experiment.env.termination.max_steps = Some(MAX_STEPS);
+    exp
+}
+
+fn ddpg() -> DdpgExperiment {
+    let mut exp = DdpgExperiment::thesis(6);
+    small_ddpg(&mut exp.ddpg);
+    exp.experiment.episodes = 12;
+    exp.checkpoint_every = 4;
+    exp.experiment.env.termination.max_steps = Some(MAX_STEPS);
+    exp
+}
+
+fn erl() -> ErlExperiment {
+    let mut exp = ErlExperiment::thesis(7);
+    exp.neat_ini = small_population(&exp.neat_ini, 6);
+    exp.generations = 2;
+    exp.experiment.episodes = 12 + 8;
+    small_ddpg(&mut exp.ddpg);
+    exp.checkpoint_every = 3;
+    exp.experiment.env.termination.max_steps = Some(MAX_STEPS);
+    exp
+}
+
+fn iterative() -> IterativeExperiment {
+    let mut exp = IterativeExperiment::thesis(8);
+    exp.neat_ini = small_population(&exp.neat_ini, 6);
+    let exp = exp.with_episodes(100).unwrap();
+    let mut exp = exp;
+    for round in &mut exp.rounds {
+        round.generations = 1;
+        round.ddpg_episodes = 3;
+    }
+    exp.experiment.episodes = 3 * (6 + 3);
+    small_ddpg(&mut exp.ddpg);
+    exp.experiment.env.termination.max_steps = Some(MAX_STEPS);
+    exp
+}
+
+/// A fresh run directory holding `exp`, for the binary to `--resume`.
+fn prepare<C: Serialize + DeserializeOwned>(path: &Path, algorithm: &str, seed: u64, exp: C) {
+    RunDir::open(path, algorithm, seed, exp, false).unwrap();
+}
+
+/// One session of the binary on the run in `path`; `exit_at` arms the fault. Returns
+/// whether the session was killed.
+fn session(path: &Path, algorithm: &str, exit_at: Option<u64>) -> bool {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_erl-racing"));
+    command
+        .args(["train", algorithm, "--resume", "--quiet", "--out"])
+        .arg(path);
+    if let Some(n) = exit_at {
+        command.env(EXIT_AT_WRITE, n.to_string());
+    }
+    let out = command.output().unwrap();
+    match out.status.code() {
+        Some(0) => false,
+        Some(EXIT_CODE) if exit_at.is_some() => true,
+        other => panic!(
+            "session of {} (exit at {exit_at:?}) ended with {other:?}:\n{}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        ),
+    }
+}
+
+/// A run directory's files as they must agree: wall clocks zeroed, the manifest and the
+/// pictures left out.
+fn contents(path: &Path) -> BTreeMap<String, String> {
+    let mut out = BTreeMap::new();
+    for entry in std::fs::read_dir(path).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        let file = path.join(&name);
+        let text = match name.as_str() {
+            files::MANIFEST => continue,
+            _ if name.ends_with(".png") || name.ends_with(".svg") => continue,
+            files::EPISODES => format!(
+                "{:?}",
+                EpisodeLog::read(&file)
+                    .unwrap()
+                    .into_iter()
+                    .map(|r| EpisodeRecord {
+                        wall_clock_s: 0.0,
+                        ..r
+                    })
+                    .collect::<Vec<_>>()
+            ),
+            _ if name.starts_with("progress-") => std::fs::read_to_string(&file)
+                .unwrap()
+                .lines()
+                .filter(|l| !l.starts_with("wall_clock_s"))
+                .collect::<Vec<_>>()
+                .join("\n"),
+            _ => {
+                let bytes = std::fs::read(&file).unwrap();
+                String::from_utf8(bytes.clone()).unwrap_or_else(|_| format!("{bytes:?}"))
+            }
+        };
+        out.insert(name, text);
+    }
+    out
+}
+
+/// Kills the run `exp` at `kills` moments spread over it (one fresh directory each),
+/// resumes each, and compares every resumed run with the uninterrupted one.
+fn killed_runs_resume_to_the_whole_run<C: Serialize + DeserializeOwned + Clone>(
+    algorithm: &str,
+    seed: u64,
+    exp: C,
+    kills: u64,
+) {
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    prepare(&whole, algorithm, seed, exp.clone());
+    assert!(!session(&whole, algorithm, None));
+    let want = contents(&whole);
+    for name in want.keys() {
+        assert!(
+            files::is_listed(name),
+            "{name} is not in run_dir::files::ALL"
+        );
+    }
+    for name in [files::EPISODES, files::EVALUATIONS, files::LAPTIMES_CSV] {
+        assert!(want.contains_key(name), "{algorithm} wrote no {name}");
+    }
+    // The writes every run makes for certain (manifest, rows, laps, checkpoints, progress,
+    // lap tables): the kills are spread over them.
+    let rows = EpisodeLog::read(&whole.join(files::EPISODES))
+        .unwrap()
+        .len() as u64;
+    let laps = std::fs::read_to_string(whole.join(files::EVALUATIONS))
+        .unwrap()
+        .lines()
+        .count() as u64
+        - 1;
+    let writes = 1 + rows + 3 * laps + 3;
+    let mut killed = 0;
+    for k in 1..=kills {
+        let at = (k * writes / (kills + 1)).max(1);
+        let path = tmp.path().join(format!("killed-at-{at}"));
+        prepare(&path, algorithm, seed, exp.clone());
+        killed += u64::from(session(&path, algorithm, Some(at)));
+        assert!(
+            !session(&path, algorithm, None),
+            "the resumed session is killed"
+        );
+        let got = contents(&path);
+        assert_eq!(
+            got.keys().collect::<Vec<_>>(),
+            want.keys().collect::<Vec<_>>(),
+            "{algorithm} killed at write {at} of about {writes}: the files"
+        );
+        for (name, text) in &want {
+            assert!(
+                &got[name] == text,
+                "{algorithm} killed at write {at} of about {writes}: {name} differs"
+            );
+        }
+    }
+    assert_eq!(killed, kills, "every planned kill hit the run");
+}
+
+#[test]
+fn neat_killed_anywhere_resumes_to_the_same_run() {
+    killed_runs_resume_to_the_whole_run("neat", 5, neat(), 20);
+}
+
+#[test]
+fn ddpg_killed_anywhere_resumes_to_the_same_run() {
+    killed_runs_resume_to_the_whole_run("ddpg", 6, ddpg(), 20);
+}
+
+#[test]
+fn erl_killed_anywhere_resumes_to_the_same_run() {
+    killed_runs_resume_to_the_whole_run("erl", 7, erl(), 20);
+}
+
+#[test]
+fn iterative_erl_killed_anywhere_resumes_to_the_same_run() {
+    killed_runs_resume_to_the_whole_run("erl-iterative", 8, iterative(), 10);
+}
