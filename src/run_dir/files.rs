@@ -8,7 +8,7 @@ pub const CONFIG: &str = "config.toml";
 pub const MANIFEST: &str = "manifest.toml";
 /// One row per training episode.
 pub const EPISODES: &str = "episodes.csv";
-/// One row per selection lap ([`crate::selection`]).
+/// One row per selection lap (see the `selection` module).
 pub const EVALUATIONS: &str = "evaluations.csv";
 /// The fastest selection lap so far: its episode and lap time.
 pub const BEST_LAP: &str = "best.toml";
