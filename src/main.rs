@@ -341,6 +341,7 @@ fn drive(names: Vec<String>, laps: u32) -> Result<()> {
             wall_contacts: report.wall_contacts as u32,
             off_track_s: report.off_track_s,
             dnf_reason: report.stopped,
+            driver: None,
         });
     }
     print!("{}", markdown_table(&rows));

@@ -32,7 +32,11 @@ fn listed_in_docs(heading: &str) -> BTreeSet<String> {
 fn assert_lists(heading: &str, code: &[&str]) {
     let docs = listed_in_docs(heading);
     let code_set: BTreeSet<String> = code.iter().map(|s| s.to_string()).collect();
-    assert_eq!(code.len(), code_set.len(), "a name listed twice in {code:?}");
+    assert_eq!(
+        code.len(),
+        code_set.len(),
+        "a name listed twice in {code:?}"
+    );
     let missing: Vec<_> = code_set.difference(&docs).collect();
     let extra: Vec<_> = docs.difference(&code_set).collect();
     assert!(
@@ -61,6 +65,7 @@ fn the_lap_tables_are_written_under_their_listed_names() {
         wall_contacts: 0,
         off_track_s: 0.0,
         dnf_reason: None,
+        driver: None,
     };
     laptimes::write(tmp.path(), &[lap]).unwrap();
     let mut written: Vec<String> = std::fs::read_dir(tmp.path())
