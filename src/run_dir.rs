@@ -106,6 +106,10 @@ impl RunDir {
                 path: path.clone(),
                 source,
             })?;
+            // Before anything reads the logs (the progress bar counts the rows).
+            for log in [files::EPISODES, files::EVALUATIONS] {
+                resume::repair_torn_row(&path.join(log))?;
+            }
             let mut manifest: Manifest = read_toml(&manifest_path)?;
             manifest.sessions += 1;
             manifest.finished = None;
