@@ -3,11 +3,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use crate::run_dir::files;
-use crate::saved_agent::Pick;
 
 /// How one agent's evaluation lap on one track went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -24,7 +22,7 @@ pub struct LapResult {
     pub off_track_s: f64,
     /// Why the lap was not finished (DNF), if it was not.
     pub dnf_reason: Option<String>,
-    /// Which of the run's agents drove, e.g. `best lap, episode 1,558` ([`driver`]);
+    /// Which of the run's agents drove, e.g. `best lap, episode 1,558` (as `saved_agent::driver` names it);
     /// `None` where it was not recorded (files written before the column existed).
     #[serde(default)]
     pub driver: Option<String>,
@@ -36,32 +34,6 @@ impl LapResult {
         self.driver = Some(driver.into());
         self
     }
-}
-
-/// Names the agent `pick` reads from the run in `dir`, as the lap-time table shows it:
-/// `best lap, episode 1,558` (the run's fastest selection lap, [`crate::selection`]) or
-/// `last, episode 2,500` (the last agent; also what `Best` reads when no selection lap
-/// was finished, as [`crate::saved_agent::SavedAgent::open_pick`] does).
-pub fn driver(dir: &Path, pick: Pick) -> Result<String> {
-    if pick == Pick::Best
-        && let Some(best) = crate::selection::best_lap(dir)?
-    {
-        return Ok(format!(
-            "best lap, episode {}",
-            crate::plot::format_number(best.episode as f64, 0)
-        ));
-    }
-    let neat = crate::run_dir::RunDir::read::<toml::Value>(dir)
-        .is_ok_and(|(manifest, _)| manifest.algorithm == "neat");
-    if neat {
-        // Without a finished selection lap NEAT's agent is its champion, not its last genome.
-        return Ok("champion (best training return)".to_owned());
-    }
-    let episodes = crate::episode_log::EpisodeLog::read(&dir.join(files::EPISODES))?.len();
-    Ok(format!(
-        "last, episode {}",
-        crate::plot::format_number(episodes as f64, 0)
-    ))
 }
 
 /// The one spelling of each reason a lap was not finished: the bot's races and older
@@ -170,7 +142,10 @@ pub fn markdown_table(results: &[LapResult]) -> String {
 /// Writes `laptimes.md` and `laptimes.csv` into `dir`, atomically. The CSV has lap times
 /// to the millisecond and time off the track to the hundredth of a second.
 pub fn write(dir: &Path, results: &[LapResult]) -> std::io::Result<()> {
-    crate::atomic::write_atomic(&dir.join(files::LAPTIMES_MD), markdown_table(results).as_bytes())?;
+    crate::atomic::write_atomic(
+        &dir.join(files::LAPTIMES_MD),
+        markdown_table(results).as_bytes(),
+    )?;
     let mut writer = csv::Writer::from_writer(Vec::new());
     for r in results {
         writer.serialize(tidy(r)).map_err(std::io::Error::other)?;

@@ -16,7 +16,7 @@ use crate::link::LinkSpec;
 use crate::plot::{Curve, learning_curves};
 use crate::progress::TrainingProgress;
 use crate::run_dir::{RunDir, files};
-use crate::saved_agent::{Pick, SavedAgent, run_label};
+use crate::saved_agent::{Pick, SavedAgent, driver, run_label};
 use crate::task::TaskPreset;
 use crate::train::ddpg::DdpgExperiment;
 use crate::train::erl::ErlExperiment;
@@ -230,7 +230,7 @@ pub fn evaluate_run(
 ) -> Result<Vec<LapResult>> {
     let agent = SavedAgent::open_pick(run, pick)?;
     let label = agent.label();
-    let driver = laptimes::driver(run, pick)?;
+    let driver = driver(run, pick)?;
     let laps: Vec<LapResult> = match link {
         LinkSpec::Embedded => THESIS_TRACKS
             .iter()

@@ -174,3 +174,29 @@ pub fn run_label(dir: &Path) -> Result<String> {
     Ok(Algorithm::from_name(&manifest.algorithm)
         .map_or(manifest.algorithm, |a| a.label().to_owned()))
 }
+
+/// Names the agent `pick` reads from the run in `dir`, as the lap-time table shows it:
+/// `best lap, episode 1,558` (the run's fastest selection lap, [`crate::selection`]) or
+/// `last, episode 2,500` (the last agent; also what `Best` reads when no selection lap
+/// was finished, as [`SavedAgent::open_pick`] does).
+pub fn driver(dir: &Path, pick: Pick) -> Result<String> {
+    if pick == Pick::Best
+        && let Some(best) = crate::selection::best_lap(dir)?
+    {
+        return Ok(format!(
+            "best lap, episode {}",
+            crate::plot::format_number(best.episode as f64, 0)
+        ));
+    }
+    let neat = RunDir::read::<toml::Value>(dir)
+        .is_ok_and(|(manifest, _)| manifest.algorithm == Algorithm::Neat.name());
+    if neat {
+        // Without a finished selection lap NEAT's agent is its champion, not its last genome.
+        return Ok("champion (best training return)".to_owned());
+    }
+    let episodes = crate::episode_log::EpisodeLog::read(&dir.join(files::EPISODES))?.len();
+    Ok(format!(
+        "last, episode {}",
+        crate::plot::format_number(episodes as f64, 0)
+    ))
+}

@@ -703,7 +703,7 @@ pub fn record_agent_lap(
     let driver = format!(
         "{} ({})",
         agent.label(),
-        crate::laptimes::driver(run, pick)?
+        crate::saved_agent::driver(run, pick)?
     );
     let mut policy = agent.policy()?;
     record_lap(&driver, track, policy.as_mut())
