@@ -67,6 +67,8 @@ fn resume_refuses_another_algorithm_and_contradicting_flags() {
             "90",
             "--seed",
             "4",
+            "--task",
+            "laps",
         ],
         Some(&run),
     );
@@ -76,7 +78,8 @@ fn resume_refuses_another_algorithm_and_contradicting_flags() {
     assert!(
         message.contains("config.toml")
             && message.contains("--episodes 90")
-            && message.contains("--seed 4"),
+            && message.contains("--seed 4")
+            && message.contains("--task laps"),
         "{message}"
     );
     // The stored values themselves agree.
@@ -90,6 +93,8 @@ fn resume_refuses_another_algorithm_and_contradicting_flags() {
             "30",
             "--seed",
             "3",
+            "--task",
+            "thesis-text",
         ],
         Some(&run),
     );

@@ -15,9 +15,9 @@ use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs}
 use crate::run_dir::{RunDir, RunDirError, files};
 use crate::selection::selection_lap;
 use crate::train::collapse::{CollapseGuard, Verdict};
-use crate::train::learner::{Algorithm, Learner};
+use crate::train::learner::{Algorithm, Learner, learner_by_fields};
 use crate::train::{
-    DDPG_STAGE as STAGE, Experiment, StageProgress, episode_seed, mismatch, record,
+    DDPG_STAGE as STAGE, Experiment, StageOnDisk, StageProgress, episode_seed, mismatch, record,
 };
 
 /// A DDPG experiment: the shared setup plus the hyperparameters.
@@ -45,17 +45,7 @@ impl DdpgExperiment {
 impl Learner for DdpgExperiment {
     const ALGORITHM: Algorithm = Algorithm::Ddpg;
 
-    fn thesis(seed: u64) -> Self {
-        Self::thesis(seed)
-    }
-
-    fn experiment(&self) -> &Experiment {
-        &self.experiment
-    }
-
-    fn experiment_mut(&mut self) -> &mut Experiment {
-        &mut self.experiment
-    }
+    learner_by_fields!();
 
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {
         if episodes == 0 {
@@ -63,10 +53,6 @@ impl Learner for DdpgExperiment {
         }
         self.experiment.episodes = episodes;
         Ok(())
-    }
-
-    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()> {
-        train(dir, self, on_episode).map(drop)
     }
 }
 
@@ -320,21 +306,11 @@ fn resume<A: Actor>(
     after: After,
     schedule: &Checkpoints,
 ) -> Result<StageProgress> {
-    let stored = StageProgress::load(dir, STAGE)?;
+    let stored = match StageOnDisk::read(dir, STAGE)? {
+        StageOnDisk::Fresh => return Ok(StageProgress::START),
+        StageOnDisk::Checkpoint(stored) => stored,
+    };
     let checkpoint = dir.file(STAGE.checkpoint);
-    if !checkpoint.exists() {
-        if let Some(progress) = stored {
-            return Err(RunDirError::Disagree {
-                path: checkpoint,
-                problem: format!(
-                    "is missing, but {} says {} episodes are done",
-                    STAGE.progress, progress.episodes_done
-                ),
-            }
-            .into());
-        }
-        return Ok(StageProgress::START);
-    }
     agent
         .load(&checkpoint)
         .with_context(|| format!("cannot resume from {}", checkpoint.display()))?;

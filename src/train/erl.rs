@@ -26,7 +26,7 @@ use crate::progress::Stage;
 use crate::run_dir::{RunDir, files};
 use crate::selection::selection_lap;
 use crate::train::ddpg::{After, DdpgExperiment, train_actor};
-use crate::train::learner::{Algorithm, Learner};
+use crate::train::learner::{Algorithm, Learner, learner_by_fields};
 use crate::train::neat::NeatExperiment;
 use crate::train::{DDPG_STAGE, Experiment, NEAT_STAGE, StageProgress};
 
@@ -116,17 +116,7 @@ impl ErlExperiment {
 impl Learner for ErlExperiment {
     const ALGORITHM: Algorithm = Algorithm::Erl;
 
-    fn thesis(seed: u64) -> Self {
-        Self::thesis(seed)
-    }
-
-    fn experiment(&self) -> &Experiment {
-        &self.experiment
-    }
-
-    fn experiment_mut(&mut self) -> &mut Experiment {
-        &mut self.experiment
-    }
+    learner_by_fields!();
 
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {
         *self = self.clone().with_episodes(episodes)?;
@@ -143,10 +133,6 @@ impl Learner for ErlExperiment {
                 self.experiment.episodes.saturating_sub(neat_episodes),
             ),
         ])
-    }
-
-    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()> {
-        train(dir, self, on_episode).map(drop)
     }
 }
 

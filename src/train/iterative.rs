@@ -27,7 +27,7 @@ use crate::racing_task::RacingTask;
 use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs};
 use crate::run_dir::{RunDir, RunDirError, files};
 use crate::selection::selection_lap;
-use crate::train::learner::{Algorithm, Learner};
+use crate::train::learner::{Algorithm, Learner, learner_by_fields};
 use crate::train::{Experiment, record};
 
 /// An iterative ERL experiment.
@@ -125,25 +125,11 @@ const ROUNDS: u64 = 3;
 impl Learner for IterativeExperiment {
     const ALGORITHM: Algorithm = Algorithm::ErlIterative;
 
-    fn thesis(seed: u64) -> Self {
-        Self::thesis(seed)
-    }
-
-    fn experiment(&self) -> &Experiment {
-        &self.experiment
-    }
-
-    fn experiment_mut(&mut self) -> &mut Experiment {
-        &mut self.experiment
-    }
+    learner_by_fields!();
 
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {
         *self = self.clone().with_episodes(episodes)?;
         Ok(())
-    }
-
-    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()> {
-        train(dir, self, on_episode).map(drop)
     }
 }
 

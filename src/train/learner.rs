@@ -93,8 +93,12 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 self.experiment_mut().link = link.clone();
                 Ok(())
             }
+            // The run's own task is no change: its environment, which may have been
+            // edited in config.toml, stays.
             Setting::Task(task) => {
-                self.experiment_mut().set_task(*task);
+                if self.experiment().task != *task {
+                    self.experiment_mut().set_task(*task);
+                }
                 Ok(())
             }
         }
@@ -108,6 +112,34 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
     /// Runs (or resumes) the training in `dir`, calling `on_episode` for every logged row.
     fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()>;
 }
+
+/// The parts of [`Learner`] every experiment type spells alike, written inside its `impl
+/// Learner` block: `thesis` is its own `thesis`, the shared setup its `experiment` field,
+/// and training its module's `train` function.
+macro_rules! learner_by_fields {
+    () => {
+        fn thesis(seed: u64) -> Self {
+            Self::thesis(seed)
+        }
+
+        fn experiment(&self) -> &$crate::train::Experiment {
+            &self.experiment
+        }
+
+        fn experiment_mut(&mut self) -> &mut $crate::train::Experiment {
+            &mut self.experiment
+        }
+
+        fn train(
+            &self,
+            dir: &$crate::run_dir::RunDir,
+            on_episode: &mut dyn FnMut(&$crate::episode_log::EpisodeRecord),
+        ) -> anyhow::Result<()> {
+            train(dir, self, on_episode).map(drop)
+        }
+    };
+}
+pub(crate) use learner_by_fields;
 
 #[cfg(test)]
 mod tests {

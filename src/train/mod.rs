@@ -184,6 +184,39 @@ impl StageProgress {
     }
 }
 
+/// Where a stage stands on disk when a run opens.
+#[derive(Debug)]
+pub(crate) enum StageOnDisk {
+    /// Neither its checkpoint nor its progress file: the stage has not begun.
+    Fresh,
+    /// Its checkpoint, with the progress file beside it (`None`: killed before the first
+    /// progress file was written).
+    Checkpoint(Option<StageProgress>),
+}
+
+impl StageOnDisk {
+    /// Reads where `stage` stands in `dir`; refuses a progress file whose checkpoint is
+    /// missing, naming it.
+    pub(crate) fn read(dir: &RunDir, stage: Stage) -> anyhow::Result<Self> {
+        let stored = StageProgress::load(dir, stage)?;
+        let checkpoint = dir.file(stage.checkpoint);
+        if checkpoint.exists() {
+            return Ok(Self::Checkpoint(stored));
+        }
+        match stored {
+            None => Ok(Self::Fresh),
+            Some(progress) => Err(RunDirError::Disagree {
+                path: checkpoint,
+                problem: format!(
+                    "is missing, but {} says {} episodes are done",
+                    stage.progress, progress.episodes_done
+                ),
+            }
+            .into()),
+        }
+    }
+}
+
 /// A checkpoint and its progress file that do not belong together.
 pub(crate) fn mismatch(
     dir: &RunDir,

@@ -14,11 +14,11 @@ use crate::episode_log::EpisodeRecord;
 use crate::genome_file;
 use crate::policy::{NetworkPolicy, Policy};
 use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs};
-use crate::run_dir::{RunDir, RunDirError, files};
+use crate::run_dir::{RunDir, files};
 use crate::selection::selection_lap;
-use crate::train::learner::{Algorithm, Learner};
+use crate::train::learner::{Algorithm, Learner, learner_by_fields};
 use crate::train::{
-    Experiment, NEAT_STAGE as STAGE, StageProgress, episode_seed, mismatch, record,
+    Experiment, NEAT_STAGE as STAGE, StageOnDisk, StageProgress, episode_seed, mismatch, record,
 };
 
 /// A NEAT experiment: the shared setup plus the neat-python INI config, stored verbatim.
@@ -49,17 +49,7 @@ impl NeatExperiment {
 impl Learner for NeatExperiment {
     const ALGORITHM: Algorithm = Algorithm::Neat;
 
-    fn thesis(seed: u64) -> Self {
-        Self::thesis(seed)
-    }
-
-    fn experiment(&self) -> &Experiment {
-        &self.experiment
-    }
-
-    fn experiment_mut(&mut self) -> &mut Experiment {
-        &mut self.experiment
-    }
+    learner_by_fields!();
 
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {
         let pop = Config::from_str(&self.neat_ini)
@@ -73,10 +63,6 @@ impl Learner for NeatExperiment {
         }
         self.experiment.episodes = episodes;
         Ok(())
-    }
-
-    fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()> {
-        train(dir, self, on_episode).map(drop)
     }
 }
 
@@ -190,21 +176,13 @@ pub fn train(
 /// its progress. A checkpoint one generation ahead of its progress file (the run was killed
 /// between the two writes) is taken with the rows of that generation, all logged before it.
 fn resume(dir: &RunDir, config: &Config, seed: u64) -> Result<(Population, StageProgress)> {
-    let stored = StageProgress::load(dir, STAGE)?;
-    let checkpoint = dir.file(STAGE.checkpoint);
-    if !checkpoint.exists() {
-        if let Some(progress) = stored {
-            return Err(RunDirError::Disagree {
-                path: checkpoint,
-                problem: format!(
-                    "is missing, but {} says {} episodes are done",
-                    STAGE.progress, progress.episodes_done
-                ),
-            }
-            .into());
+    let stored = match StageOnDisk::read(dir, STAGE)? {
+        StageOnDisk::Fresh => {
+            return Ok((Population::new(config.clone(), seed), StageProgress::START));
         }
-        return Ok((Population::new(config.clone(), seed), StageProgress::START));
-    }
+        StageOnDisk::Checkpoint(stored) => stored,
+    };
+    let checkpoint = dir.file(STAGE.checkpoint);
     let population = Population::restore_checkpoint(&checkpoint)
         .with_context(|| format!("cannot resume from {}", checkpoint.display()))?;
     let generation = population.generation() as u64;
