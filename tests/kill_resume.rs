@@ -9,9 +9,16 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::Command;
 
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::{Device, Tensor};
+use ddpg_burn::Ddpg;
+use erl_bridge::GenomeActor;
 use erl_racing::episode_log::{EpisodeLog, EpisodeRecord};
 use erl_racing::fault::{EXIT_AT_WRITE, EXIT_CODE};
+use erl_racing::genome_file;
 use erl_racing::run_dir::{RunDir, files};
+use erl_racing::task::TaskPreset;
+use erl_racing::train::Experiment;
 use erl_racing::train::ddpg::DdpgExperiment;
 use erl_racing::train::erl::ErlExperiment;
 use erl_racing::train::iterative::IterativeExperiment;
@@ -83,6 +90,13 @@ fn iterative() -> IterativeExperiment {
     exp
 }
 
+/// `exp`'s experiment under the `laps` task (scaled DDPG rewards, step-based checkpoints,
+/// the collapse guard and its `good.ddpg`), its episodes still cut at [`MAX_STEPS`].
+fn laps(experiment: &mut Experiment) {
+    experiment.set_task(TaskPreset::Laps);
+    experiment.env.termination.max_steps = Some(MAX_STEPS);
+}
+
 /// A fresh run directory holding `exp`, for the binary to `--resume`.
 fn prepare<C: Serialize + DeserializeOwned>(path: &Path, algorithm: &str, seed: u64, exp: C) {
     RunDir::open(path, algorithm, seed, exp, false).unwrap();
@@ -110,8 +124,63 @@ fn session(path: &Path, algorithm: &str, exit_at: Option<u64>) -> bool {
     }
 }
 
+/// What a DDPG agent file holds as far as training can tell: its counters, buffer size
+/// and the values of its networks' parameters. Its bytes cannot be compared: burn draws
+/// parameter ids afresh in every process and writes the optimizer states in hash order.
+fn agent_file(dir: &Path, file: &Path) -> String {
+    let (manifest, config): (_, toml::Value) = RunDir::read(dir).unwrap();
+    fn describe<A: ddpg_burn::Actor>(mut agent: Ddpg<A>, file: &Path) -> String {
+        agent.load(file).unwrap();
+        format!(
+            "{} {} {} {:?} {:?} {:?}",
+            agent.env_steps(),
+            agent.updates(),
+            agent.buffer().len(),
+            params(agent.actor()),
+            params(agent.critic()),
+            params(agent.target_actor()),
+        )
+    }
+    match manifest.algorithm.as_str() {
+        "ddpg" => {
+            let exp: DdpgExperiment = config.try_into().unwrap();
+            let agent = Ddpg::mlp(
+                exp.experiment.env.observation.len(),
+                scr_env::ACTION_SIZE,
+                exp.ddpg,
+                &Device::flex(),
+            );
+            describe(agent, file)
+        }
+        "erl" => {
+            let exp: ErlExperiment = config.try_into().unwrap();
+            let genome = genome_file::read(&dir.join(files::BEST_GENOME)).unwrap();
+            let neat = neat_core::Config::from_str(&exp.neat_ini).unwrap();
+            let actor =
+                GenomeActor::from_genome(&genome, &neat.genome, exp.convert, &Device::flex())
+                    .unwrap();
+            describe(Ddpg::new(actor, exp.ddpg), file)
+        }
+        other => panic!("{other} writes no DDPG agent file"),
+    }
+}
+
+/// Every parameter of `module`, in order.
+fn params<M: Module>(module: &M) -> Vec<u32> {
+    struct All(Vec<u32>);
+    impl ModuleVisitor for All {
+        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+            let values = p.val().into_data().try_into_vec::<f32>().unwrap();
+            self.0.extend(values.iter().map(|v| v.to_bits()));
+        }
+    }
+    let mut all = All(Vec::new());
+    module.visit(&mut all);
+    all.0
+}
+
 /// A run directory's files as they must agree: wall clocks zeroed, the manifest and the
-/// pictures left out.
+/// pictures left out, DDPG agent files by what they hold ([`agent_file`]).
 fn contents(path: &Path) -> BTreeMap<String, String> {
     let mut out = BTreeMap::new();
     for entry in std::fs::read_dir(path).unwrap() {
@@ -120,6 +189,7 @@ fn contents(path: &Path) -> BTreeMap<String, String> {
         let text = match name.as_str() {
             files::MANIFEST => continue,
             _ if name.ends_with(".png") || name.ends_with(".svg") => continue,
+            _ if name.ends_with(".ddpg") => agent_file(path, &file),
             files::EPISODES => format!(
                 "{:?}",
                 EpisodeLog::read(&file)
@@ -148,12 +218,14 @@ fn contents(path: &Path) -> BTreeMap<String, String> {
 }
 
 /// Kills the run `exp` at `kills` moments spread over it (one fresh directory each),
-/// resumes each, and compares every resumed run with the uninterrupted one.
+/// resumes each, and compares every resumed run with the uninterrupted one, which must
+/// have written `expected` besides the logs every run writes.
 fn killed_runs_resume_to_the_whole_run<C: Serialize + DeserializeOwned + Clone>(
     algorithm: &str,
     seed: u64,
     exp: C,
     kills: u64,
+    expected: &[&str],
 ) {
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
@@ -166,7 +238,10 @@ fn killed_runs_resume_to_the_whole_run<C: Serialize + DeserializeOwned + Clone>(
             "{name} is not in run_dir::files::ALL"
         );
     }
-    for name in [files::EPISODES, files::EVALUATIONS, files::LAPTIMES_CSV] {
+    for &name in [files::EPISODES, files::EVALUATIONS, files::LAPTIMES_CSV]
+        .iter()
+        .chain(expected)
+    {
         assert!(want.contains_key(name), "{algorithm} wrote no {name}");
     }
     // The writes every run makes for certain (manifest, rows, laps, checkpoints, progress,
@@ -208,20 +283,34 @@ fn killed_runs_resume_to_the_whole_run<C: Serialize + DeserializeOwned + Clone>(
 
 #[test]
 fn neat_killed_anywhere_resumes_to_the_same_run() {
-    killed_runs_resume_to_the_whole_run("neat", 5, neat(), 20);
+    killed_runs_resume_to_the_whole_run("neat", 5, neat(), 20, &[]);
 }
 
 #[test]
 fn ddpg_killed_anywhere_resumes_to_the_same_run() {
-    killed_runs_resume_to_the_whole_run("ddpg", 6, ddpg(), 20);
+    killed_runs_resume_to_the_whole_run("ddpg", 6, ddpg(), 20, &[]);
 }
 
 #[test]
 fn erl_killed_anywhere_resumes_to_the_same_run() {
-    killed_runs_resume_to_the_whole_run("erl", 7, erl(), 20);
+    killed_runs_resume_to_the_whole_run("erl", 7, erl(), 20, &[]);
 }
 
 #[test]
 fn iterative_erl_killed_anywhere_resumes_to_the_same_run() {
-    killed_runs_resume_to_the_whole_run("erl-iterative", 8, iterative(), 10);
+    killed_runs_resume_to_the_whole_run("erl-iterative", 8, iterative(), 10, &[]);
+}
+
+#[test]
+fn ddpg_under_laps_killed_anywhere_resumes_to_the_same_run() {
+    let mut exp = ddpg();
+    laps(&mut exp.experiment);
+    killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 20, &[files::GOOD_DDPG]);
+}
+
+#[test]
+fn erl_under_laps_killed_anywhere_resumes_to_the_same_run() {
+    let mut exp = erl();
+    laps(&mut exp.experiment);
+    killed_runs_resume_to_the_whole_run("erl", 7, exp, 10, &[files::GOOD_DDPG]);
 }
