@@ -1,6 +1,8 @@
 //! Collapse guard for the DDPG stages: when the mean return of a checkpoint's window
 //! falls far below the best window so far, the agent goes back to that best window's
-//! state (networks, optimizers, noise; the replay buffer carries on).
+//! networks and optimizer states (`Ddpg::restore_networks`); the replay buffer, the
+//! exploration noise and the counts of transitions and updates carry on, so the agent's
+//! count of transitions stays the count of steps in `episodes.csv`.
 //!
 //! DDPG on this task collapses late in some runs (the thesis saw ERL's rewards drop by
 //! 90 %; our ERL seeds 1 and 3 ended with every episode "too slow" at 101 steps): the
