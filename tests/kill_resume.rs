@@ -19,6 +19,7 @@ use erl_racing::genome_file;
 use erl_racing::run_dir::{RunDir, files};
 use erl_racing::task::TaskPreset;
 use erl_racing::train::Experiment;
+use erl_racing::train::collapse::{CollapseGuard, Verdict};
 use erl_racing::train::ddpg::DdpgExperiment;
 use erl_racing::train::erl::ErlExperiment;
 use erl_racing::train::iterative::IterativeExperiment;
@@ -302,15 +303,36 @@ fn iterative_erl_killed_anywhere_resumes_to_the_same_run() {
 }
 
 #[test]
-fn ddpg_under_laps_killed_anywhere_resumes_to_the_same_run() {
-    let mut exp = ddpg();
-    laps(&mut exp.experiment);
-    killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 20, &[files::GOOD_DDPG]);
-}
-
-#[test]
 fn erl_under_laps_killed_anywhere_resumes_to_the_same_run() {
     let mut exp = erl();
     laps(&mut exp.experiment);
-    killed_runs_resume_to_the_whole_run("erl", 7, exp, 10, &[files::GOOD_DDPG]);
+    killed_runs_resume_to_the_whole_run("erl", 7, exp, 6, &[files::GOOD_DDPG]);
+}
+
+/// A laps DDPG run whose returns collapse: the guard restores `good.ddpg` at its third
+/// checkpoint (of four), and a run killed after that resumes only if the agent's count of
+/// transitions still matches `episodes.csv` (it did not while the restore rewound it).
+#[test]
+fn ddpg_restored_after_a_collapse_resumes_to_the_same_run() {
+    let mut exp = ddpg();
+    exp.experiment.seed = 10;
+    exp.ddpg = exp.ddpg.with_seed(10);
+    exp.experiment.episodes = 16;
+    laps(&mut exp.experiment);
+    exp.experiment.env.termination.max_steps = Some(200);
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    prepare(&whole, "ddpg", 10, exp.clone());
+    assert!(!session(&whole, "ddpg", None));
+    // Checkpoints fall every 4 episodes here (4 × 200 steps is below the step-based
+    // interval), so the guard's windows are the rows 4 by 4.
+    let rows = EpisodeLog::read(&whole.join(files::EPISODES)).unwrap();
+    let mut guard = CollapseGuard::new(TaskPreset::Laps.collapse_rule().unwrap());
+    let restores = rows
+        .chunks(4)
+        .map(|w| guard.window(&w.iter().map(|r| r.episode_return).collect::<Vec<_>>()))
+        .filter(|v| *v == Verdict::Restore)
+        .count();
+    assert_eq!(restores, 1, "the run collapses and is restored once");
+    killed_runs_resume_to_the_whole_run("ddpg", 10, exp, 8, &[files::GOOD_DDPG]);
 }
