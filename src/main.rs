@@ -252,6 +252,18 @@ fn train(algorithm: Algorithm, args: &RunArgs) -> Result<()> {
 }
 
 fn trace(agent: &Path, track: &str, last: bool, out: Option<PathBuf>) -> Result<()> {
+    // The picture is a PNG (plotters picks the encoder by extension): refuse before the
+    // laps are driven, not after.
+    if let Some(png) = &out
+        && !png
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        bail!(
+            "--out {}: the picture is a PNG; name it FILE.png (the CSV goes beside it)",
+            png.display()
+        );
+    }
     let pick = if last { Pick::Last } else { Pick::Best };
     let map = Track::builtin(track)?;
     let lap = erl_racing::trace::record_agent_lap(agent, &map, pick)?;

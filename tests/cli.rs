@@ -145,3 +145,19 @@ fn an_os_error_is_printed_once_and_a_failed_import_writes_no_file() {
     assert_eq!(message.matches("os error 2").count(), 1, "{message}");
     assert!(!json.exists(), "a failed import leaves no output file");
 }
+
+#[test]
+fn trace_refuses_a_picture_that_is_not_a_png_before_driving() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("trace");
+    let run = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results/laps/neat-seed5");
+    let result = erl_racing(&["trace", "--agent", run.to_str().unwrap()], Some(&out));
+    assert!(!result.status.success());
+    let message = stderr(&result);
+    assert!(message.contains("FILE.png"), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        !out.with_extension("csv").exists(),
+        "no CSV before the refusal"
+    );
+}
