@@ -53,6 +53,18 @@ pub struct RunArgs {
     /// time, from the server's own track and start [default: embedded].
     #[arg(long)]
     pub link: Option<LinkSpec>,
+    /// Steps an episode may last at most [default: the task's, 8000 for laps, 1000 for
+    /// thesis-text].
+    #[arg(long, value_name = "STEPS")]
+    pub max_steps: Option<u32>,
+    /// NEAT config in neat-python's INI format (neat, erl, erl-iterative) [default: the
+    /// thesis's Appendix A, or C for ERL, crates/neat-core/configs/].
+    #[arg(long, value_name = "FILE.ini")]
+    pub neat_config: Option<PathBuf>,
+    /// DDPG hyperparameters as TOML, any subset of the `[ddpg]` keys a run's config.toml
+    /// lists (ddpg, erl, erl-iterative); the others keep Appendix B's values.
+    #[arg(long, value_name = "FILE.toml")]
+    pub ddpg_config: Option<PathBuf>,
     /// Log a line every 50 episodes instead of drawing a progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -83,11 +95,35 @@ impl RunArgs {
 
     /// The settings given on the command line, each with its flag as typed: the one list
     /// a new config flag joins.
-    pub fn settings(&self) -> Vec<(String, Setting)> {
+    pub fn settings(&self) -> Result<Vec<(String, Setting)>> {
         let mut given = Vec::new();
         // The task first: it sets the environment the other settings may refine.
         if let Some(task) = self.task {
             given.push((format!("--task {}", task.name()), Setting::Task(task)));
+        }
+        if let Some(path) = &self.neat_config {
+            let ini = std::fs::read_to_string(path)
+                .with_context(|| format!("--neat-config {}", path.display()))?;
+            neat_core::Config::from_str(&ini)
+                .with_context(|| format!("--neat-config {}", path.display()))?;
+            given.push((
+                format!("--neat-config {}", path.display()),
+                Setting::NeatIni(ini),
+            ));
+        }
+        if let Some(path) = &self.ddpg_config {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("--ddpg-config {}", path.display()))?;
+            let table: toml::Table = text
+                .parse()
+                .with_context(|| format!("--ddpg-config {}", path.display()))?;
+            given.push((
+                format!("--ddpg-config {}", path.display()),
+                Setting::Ddpg(table),
+            ));
+        }
+        if let Some(steps) = self.max_steps {
+            given.push((format!("--max-steps {steps}"), Setting::MaxSteps(steps)));
         }
         if let Some(episodes) = self.episodes {
             given.push((
@@ -98,7 +134,7 @@ impl RunArgs {
         if let Some(link) = &self.link {
             given.push((format!("--link {link}"), Setting::Link(link.clone())));
         }
-        given
+        Ok(given)
     }
 
     fn dir(&self, algorithm: Algorithm) -> PathBuf {
@@ -125,8 +161,8 @@ impl RunArgs {
             if self.task.is_none() {
                 exp.apply(&Setting::Task(DEFAULT_TASK))?;
             }
-            for (_, setting) in self.settings() {
-                exp.apply(&setting)?;
+            for (flag, setting) in self.settings()? {
+                exp.apply(&setting).with_context(|| flag.clone())?;
             }
             return Ok(exp);
         }
@@ -149,7 +185,7 @@ impl RunArgs {
         {
             contradicting.push(format!("--seed {seed} (the run's is {})", manifest.seed));
         }
-        for (flag, setting) in self.settings() {
+        for (flag, setting) in self.settings()? {
             let mut changed = stored.clone();
             if changed.apply(&setting).is_err() || changed != stored {
                 contradicting.push(flag);
@@ -452,4 +488,120 @@ pub fn study(
         eprintln!("erl-racing: warning: cannot draw {}: {e}", path.display());
     }
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    #[test]
+    fn config_files_and_max_steps_reach_the_experiment() {
+        let tmp = tempfile::tempdir().unwrap();
+        let ini = neat_core::config::THESIS_ERL_INI
+            .replace("pop_size              = 30", "pop_size              = 20");
+        assert_ne!(ini, neat_core::config::THESIS_ERL_INI);
+        let args = RunArgs {
+            max_steps: Some(300),
+            neat_config: Some(write(tmp.path(), "erl.ini", &ini)),
+            ddpg_config: Some(write(
+                tmp.path(),
+                "ddpg.toml",
+                "batch_size = 64\ntau = 0.005\n",
+            )),
+            ..RunArgs::default()
+        };
+        let exp: ErlExperiment = args.experiment(&tmp.path().join("run")).unwrap();
+        assert_eq!(exp.experiment.env.termination.max_steps, Some(300));
+        assert_eq!(exp.neat_ini, ini);
+        assert_eq!(exp.generations, 45, "900 NEAT episodes of 20 genomes");
+        assert_eq!(exp.ddpg.batch_size, 64);
+        assert_eq!(exp.ddpg.tau, 0.005);
+        let thesis = ddpg_burn::DdpgConfig::thesis();
+        assert_eq!(exp.ddpg.gamma, thesis.gamma);
+        assert_eq!(exp.ddpg.hidden, thesis.hidden);
+    }
+
+    #[test]
+    fn wrong_config_files_are_refused_naming_what_is_wrong() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let refusal = |args: RunArgs, neat: bool| -> String {
+            let err = if neat {
+                args.experiment::<NeatExperiment>(&run).map(drop)
+            } else {
+                args.experiment::<DdpgExperiment>(&run).map(drop)
+            };
+            format!("{:#}", err.expect_err("refused"))
+        };
+        let unknown = write(tmp.path(), "unknown.toml", "batchsize = 64\n");
+        let err = refusal(
+            RunArgs {
+                ddpg_config: Some(unknown.clone()),
+                ..RunArgs::default()
+            },
+            false,
+        );
+        assert!(
+            err.contains("unknown DDPG key `batchsize`") && err.contains("batch_size"),
+            "{err}"
+        );
+        let typed = write(tmp.path(), "typed.toml", "batch_size = \"many\"\n");
+        let err = refusal(
+            RunArgs {
+                ddpg_config: Some(typed),
+                ..RunArgs::default()
+            },
+            false,
+        );
+        assert!(
+            err.contains("--ddpg-config") && err.contains("batch_size"),
+            "{err}"
+        );
+        let err = refusal(
+            RunArgs {
+                ddpg_config: Some(unknown),
+                ..RunArgs::default()
+            },
+            true,
+        );
+        assert!(err.contains("neat has no DDPG stage"), "{err}");
+        let broken = write(tmp.path(), "broken.ini", "[NEAT]\npop_size = many\n");
+        let err = refusal(
+            RunArgs {
+                neat_config: Some(broken),
+                ..RunArgs::default()
+            },
+            true,
+        );
+        assert!(
+            err.contains("--neat-config") && err.contains("broken.ini"),
+            "{err}"
+        );
+        let ini = write(tmp.path(), "ok.ini", neat_core::config::THESIS_NEAT_INI);
+        let err = refusal(
+            RunArgs {
+                neat_config: Some(ini),
+                ..RunArgs::default()
+            },
+            false,
+        );
+        assert!(err.contains("ddpg has no NEAT stage"), "{err}");
+        let err = refusal(
+            RunArgs {
+                max_steps: Some(0),
+                ..RunArgs::default()
+            },
+            true,
+        );
+        assert!(
+            err.contains("--max-steps 0") && err.contains("at least 1 step"),
+            "{err}"
+        );
+    }
 }

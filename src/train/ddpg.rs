@@ -47,6 +47,10 @@ impl Learner for DdpgExperiment {
 
     learner_by_fields!();
 
+    fn ddpg_mut(&mut self) -> Option<&mut DdpgConfig> {
+        Some(&mut self.ddpg)
+    }
+
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {
         if episodes == 0 {
             bail!("ddpg needs at least 1 episode");

@@ -2,7 +2,8 @@
 //! line's settings reach its config, and how it trains; the CLI, the examples and
 //! `compare` go through this one table.
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
+use ddpg_burn::DdpgConfig;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -65,6 +66,12 @@ pub enum Setting {
     Link(LinkSpec),
     /// `--task`: the racing task's preset (its environment with it).
     Task(TaskPreset),
+    /// `--max-steps`: the episodes' step limit.
+    MaxSteps(u32),
+    /// `--neat-config`: the NEAT config's INI text (checked to parse).
+    NeatIni(String),
+    /// `--ddpg-config`: DDPG hyperparameters to change, as `[ddpg]` keys.
+    Ddpg(toml::Table),
 }
 
 /// An experiment type: its config as `config.toml` stores it, and its training.
@@ -101,7 +108,31 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 }
                 Ok(())
             }
+            Setting::MaxSteps(0) => bail!("an episode needs at least 1 step"),
+            Setting::MaxSteps(steps) => {
+                self.experiment_mut().env.termination.max_steps = Some(*steps);
+                Ok(())
+            }
+            Setting::NeatIni(ini) => self.set_neat_ini(ini),
+            Setting::Ddpg(changes) => {
+                let name = Self::ALGORITHM.name();
+                let ddpg = self
+                    .ddpg_mut()
+                    .with_context(|| format!("{name} has no DDPG stage"))?;
+                *ddpg = overlay(ddpg, changes)?;
+                Ok(())
+            }
         }
+    }
+
+    /// Replaces the NEAT config (learners without NEAT refuse).
+    fn set_neat_ini(&mut self, _ini: &str) -> Result<()> {
+        bail!("{} has no NEAT stage", Self::ALGORITHM.name())
+    }
+
+    /// The DDPG hyperparameters, if the learner has a DDPG stage.
+    fn ddpg_mut(&mut self) -> Option<&mut DdpgConfig> {
+        None
     }
 
     /// Sets the task preset: its environment, and whatever else of the config the task
@@ -117,6 +148,21 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
 
     /// Runs (or resumes) the training in `dir`, calling `on_episode` for every logged row.
     fn train(&self, dir: &RunDir, on_episode: &mut dyn FnMut(&EpisodeRecord)) -> Result<()>;
+}
+
+/// `config` with the keys of `changes` set; a key `DdpgConfig` lacks is refused by name.
+fn overlay(config: &DdpgConfig, changes: &toml::Table) -> Result<DdpgConfig> {
+    let mut table = toml::Table::try_from(config)?;
+    for (key, value) in changes {
+        if !table.contains_key(key) {
+            let known: Vec<&str> = table.keys().map(String::as_str).collect();
+            bail!("unknown DDPG key `{key}` (the keys: {})", known.join(", "));
+        }
+        table.insert(key.clone(), value.clone());
+    }
+    toml::Value::Table(table)
+        .try_into()
+        .context("the DDPG config with the given keys")
 }
 
 /// The parts of [`Learner`] every experiment type spells alike, written inside its `impl

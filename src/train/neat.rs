@@ -52,6 +52,11 @@ impl Learner for NeatExperiment {
 
     learner_by_fields!();
 
+    fn set_neat_ini(&mut self, ini: &str) -> Result<()> {
+        self.neat_ini = ini.to_owned();
+        Ok(())
+    }
+
     fn set_task(&mut self, task: TaskPreset) {
         self.experiment.set_task(task);
         self.neat_ini = task.neat_ini(neat_core::config::THESIS_NEAT_INI);
