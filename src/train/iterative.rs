@@ -169,7 +169,7 @@ impl IterativeProgress {
         generation: Some(0),
     };
 
-    /// Writes the progress atomically, adding the time of this session.
+    /// Writes the progress atomically, adding the time this process ran.
     fn save(&self, dir: &RunDir, session: Instant) -> Result<()> {
         let now = Self {
             wall_clock_s: self.wall_clock_s + session.elapsed().as_secs_f64(),
