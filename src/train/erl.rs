@@ -126,19 +126,12 @@ impl Learner for ErlExperiment {
 
     learner_by_fields!();
 
-    fn set_neat_ini(&mut self, ini: &str) -> Result<()> {
-        self.neat_ini = ini.to_owned();
-        // Its population size sets the NEAT stage's generations (the thesis's split).
-        self.set_episodes(self.experiment.episodes)
+    fn neat_ini_mut(&mut self) -> Option<&mut String> {
+        Some(&mut self.neat_ini)
     }
 
     fn ddpg_mut(&mut self) -> Option<&mut DdpgConfig> {
         Some(&mut self.ddpg)
-    }
-
-    fn set_task(&mut self, task: TaskPreset) {
-        self.experiment.set_task(task);
-        self.neat_ini = task.neat_ini(neat_core::config::THESIS_ERL_INI);
     }
 
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {

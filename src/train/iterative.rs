@@ -27,7 +27,6 @@ use crate::racing_task::RacingTask;
 use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs};
 use crate::run_dir::{RunDir, RunDirError, files};
 use crate::selection::selection_lap;
-use crate::task::TaskPreset;
 use crate::train::learner::{Algorithm, Learner, learner_by_fields};
 use crate::train::{Experiment, record};
 
@@ -128,19 +127,12 @@ impl Learner for IterativeExperiment {
 
     learner_by_fields!();
 
-    fn set_neat_ini(&mut self, ini: &str) -> Result<()> {
-        self.neat_ini = ini.to_owned();
-        // Its population size sets the NEAT stage's generations (the thesis's split).
-        self.set_episodes(self.experiment.episodes)
+    fn neat_ini_mut(&mut self) -> Option<&mut String> {
+        Some(&mut self.neat_ini)
     }
 
     fn ddpg_mut(&mut self) -> Option<&mut DdpgConfig> {
         Some(&mut self.ddpg)
-    }
-
-    fn set_task(&mut self, task: TaskPreset) {
-        self.experiment.set_task(task);
-        self.neat_ini = task.neat_ini(neat_core::config::THESIS_ERL_INI);
     }
 
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {

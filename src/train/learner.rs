@@ -125,9 +125,9 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
         }
     }
 
-    /// Replaces the NEAT config (learners without NEAT refuse).
-    fn set_neat_ini(&mut self, _ini: &str) -> Result<()> {
-        bail!("{} has no NEAT stage", Self::ALGORITHM.name())
+    /// The NEAT config's INI text, if the learner has a NEAT stage.
+    fn neat_ini_mut(&mut self) -> Option<&mut String> {
+        None
     }
 
     /// The DDPG hyperparameters, if the learner has a DDPG stage.
@@ -135,10 +135,24 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
         None
     }
 
-    /// Sets the task preset: its environment, and whatever else of the config the task
-    /// decides (the NEAT learners' `fitness_threshold`).
+    /// Replaces the NEAT config, keeping the episodes (whose split between stages may
+    /// follow the population size); learners without NEAT refuse.
+    fn set_neat_ini(&mut self, ini: &str) -> Result<()> {
+        let name = Self::ALGORITHM.name();
+        *self
+            .neat_ini_mut()
+            .with_context(|| format!("{name} has no NEAT stage"))? = ini.to_owned();
+        self.set_episodes(self.experiment().episodes)
+    }
+
+    /// Sets the task preset: its environment, and the NEAT config's `fitness_threshold`
+    /// (the thesis's INI as the task adapts it).
     fn set_task(&mut self, task: TaskPreset) {
         self.experiment_mut().set_task(task);
+        let mut thesis = Self::thesis(self.experiment().seed);
+        if let (Some(ini), Some(thesis_ini)) = (self.neat_ini_mut(), thesis.neat_ini_mut()) {
+            *ini = task.neat_ini(thesis_ini);
+        }
     }
 
     /// The stages the progress bar shows one at a time (none: the run is one stage).

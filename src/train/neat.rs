@@ -16,7 +16,6 @@ use crate::policy::{NetworkPolicy, Policy};
 use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs};
 use crate::run_dir::{RunDir, files};
 use crate::selection::selection_lap;
-use crate::task::TaskPreset;
 use crate::train::learner::{Algorithm, Learner, learner_by_fields};
 use crate::train::{
     Experiment, NEAT_STAGE as STAGE, StageOnDisk, StageProgress, episode_seed, mismatch, record,
@@ -52,14 +51,8 @@ impl Learner for NeatExperiment {
 
     learner_by_fields!();
 
-    fn set_neat_ini(&mut self, ini: &str) -> Result<()> {
-        self.neat_ini = ini.to_owned();
-        Ok(())
-    }
-
-    fn set_task(&mut self, task: TaskPreset) {
-        self.experiment.set_task(task);
-        self.neat_ini = task.neat_ini(neat_core::config::THESIS_NEAT_INI);
+    fn neat_ini_mut(&mut self) -> Option<&mut String> {
+        Some(&mut self.neat_ini)
     }
 
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {
