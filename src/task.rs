@@ -95,8 +95,8 @@ impl TaskPreset {
     /// The NEAT config (neat-python INI text) for this task. The thesis's
     /// `fitness_threshold` ends a run once one genome earns it; for 1000-step episodes it
     /// is out of reach (200 000 = 200 km/h for every step), and `laps` multiplies it by
-    /// its episodes' 8× length so that it stays so, instead of ending NEAT after a
-    /// 45-s drive.
+    /// its episodes' 8× length so that it stays so, instead of ending NEAT after 2000
+    /// steps at 100 km/h.
     pub fn neat_ini(self, ini: &str) -> String {
         let factor = match self {
             TaskPreset::ThesisText => return ini.to_owned(),
