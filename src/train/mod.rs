@@ -235,14 +235,7 @@ pub(crate) fn mismatch(
     .into()
 }
 
-/// Seed of episode `k` of a run seeded `seed`: unrelated seeds for nearby episodes
-/// (SplitMix64's finaliser; the stream ddpg-burn's and erl-bridge's loops use too).
-pub fn episode_seed(seed: u64, k: u64) -> u64 {
-    let mut z = seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+pub use ddpg_burn::episode_seed;
 
 /// The row of `episodes.csv` for a finished episode.
 pub fn record(

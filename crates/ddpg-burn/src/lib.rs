@@ -47,7 +47,7 @@ mod rollback;
 mod train;
 
 pub use backend::Backend;
-pub use config::{DdpgConfig, THESIS_TEXT_BATCH_SIZE};
+pub use config::{ActionGradient, DdpgConfig, THESIS_TEXT_BATCH_SIZE};
 pub use ddpg::{Ddpg, Losses};
 pub use error::{DdpgError, Divergence};
 pub use frozen::{Activation, FrozenActor, FrozenError, FrozenMlp};
@@ -57,7 +57,9 @@ pub use noise::{OuNoise, OuNoiseState};
 pub use pendulum::Pendulum;
 pub use replay::{Batch, ReplayBuffer, Transition};
 pub use rng::{RngState, seeded};
-pub use train::{ContinuousEnv, Episode, Step, TrainError, TrainLog, evaluate, train};
+pub use train::{
+    ContinuousEnv, Episode, Step, TrainError, TrainLog, episode_seed, evaluate, train,
+};
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

@@ -69,11 +69,12 @@ pub enum TrainError<E: std::error::Error + 'static> {
     Agent(#[from] DdpgError),
 }
 
-/// Seed of the episode starting after `env_steps` steps, so that a resumed run resets
-/// its environment exactly as an uninterrupted one.
-fn episode_seed(seed: u64, env_steps: u64) -> u64 {
-    // SplitMix64 finaliser: nearby inputs give unrelated seeds.
-    let mut z = seed ^ env_steps.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+/// Seed of episode `k` of a run seeded `seed`: unrelated seeds for nearby episodes
+/// (SplitMix64's finaliser). [`train`] counts `k` in environment steps, so that a resumed
+/// run resets its environment exactly as an uninterrupted one; erl-bridge's schedules and
+/// the erl-racing harness count episodes. Committed runs replay only while it stays the same.
+pub fn episode_seed(seed: u64, k: u64) -> u64 {
+    let mut z = seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)

@@ -9,7 +9,7 @@
 pub mod iterative;
 pub mod sequential;
 
-use ddpg_burn::{Actor, ContinuousEnv, Ddpg, DdpgError, Transition};
+use ddpg_burn::{Actor, ContinuousEnv, Ddpg, DdpgError, Transition, episode_seed};
 use neat_core::{FeedForwardNetwork, Genome, NetworkError, Population, PopulationError};
 use thiserror::Error;
 
@@ -111,16 +111,6 @@ pub fn genome_policy(net: &mut FeedForwardNetwork) -> impl FnMut(&[f32], &mut [f
             }
         }
     }
-}
-
-/// Seed of episode `i` of a schedule seeded `seed`: unrelated seeds for nearby episodes
-/// (SplitMix64's finaliser; the same stream ddpg-burn's `train` and the erl-racing
-/// harness use, each keeping its own copy so that none borrows another's meaning).
-fn episode_seed(seed: u64, i: u64) -> u64 {
-    let mut z = seed ^ i.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 /// Where the schedule is: the next episode's index, and the seed of the episode stream.
@@ -274,24 +264,4 @@ pub(crate) fn train_episodes<A: Actor, E: ContinuousEnv>(
         }
     }
     Ok(episodes)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn episode_seeds_are_pinned() {
-        // Committed runs replay only while this stream stays the same.
-        let got = [episode_seed(1, 0), episode_seed(1, 1), episode_seed(7, 200)];
-        assert_eq!(
-            got,
-            [
-                0x5692_161d_100b_05e5,
-                0xe4d9_7177_1b65_2c20,
-                0x9620_fdc5_2938_a82a
-            ],
-            "{got:x?}"
-        );
-    }
 }
