@@ -62,7 +62,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "FILE.ini")]
     pub neat_config: Option<PathBuf>,
     /// DDPG hyperparameters as TOML, any subset of the `[ddpg]` keys a run's config.toml
-    /// lists (ddpg, erl, erl-iterative); the others keep Appendix B's values.
+    /// lists, bare or under `[ddpg]` (ddpg, erl, erl-iterative); the others keep Appendix
+    /// B's values; `action_gradient = "Inverted"` opts into inverting gradients.
     #[arg(long, value_name = "FILE.toml")]
     pub ddpg_config: Option<PathBuf>,
     /// Log a line every 50 episodes instead of drawing a progress bar.
@@ -114,9 +115,13 @@ impl RunArgs {
         if let Some(path) = &self.ddpg_config {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("--ddpg-config {}", path.display()))?;
-            let table: toml::Table = text
+            let mut table: toml::Table = text
                 .parse()
                 .with_context(|| format!("--ddpg-config {}", path.display()))?;
+            // The keys as they stand in a run's config.toml, under `[ddpg]`, or bare.
+            if let (1, Some(toml::Value::Table(ddpg))) = (table.len(), table.get("ddpg")) {
+                table = ddpg.clone();
+            }
             given.push((
                 format!("--ddpg-config {}", path.display()),
                 Setting::Ddpg(table),
@@ -512,7 +517,7 @@ mod tests {
             ddpg_config: Some(write(
                 tmp.path(),
                 "ddpg.toml",
-                "batch_size = 64\ntau = 0.005\n",
+                "[ddpg]\nbatch_size = 64\ntau = 0.005\naction_gradient = \"Inverted\"\n",
             )),
             ..RunArgs::default()
         };
@@ -522,6 +527,10 @@ mod tests {
         assert_eq!(exp.generations, 45, "900 NEAT episodes of 20 genomes");
         assert_eq!(exp.ddpg.batch_size, 64);
         assert_eq!(exp.ddpg.tau, 0.005);
+        assert_eq!(
+            exp.ddpg.action_gradient,
+            ddpg_burn::ActionGradient::Inverted
+        );
         let thesis = ddpg_burn::DdpgConfig::thesis();
         assert_eq!(exp.ddpg.gamma, thesis.gamma);
         assert_eq!(exp.ddpg.hidden, thesis.hidden);

@@ -34,16 +34,20 @@ const MAGIC: &[u8; 8] = b"DDPGCKPT";
 
 /// Format version written in the header. Version 2 added
 /// `DdpgConfig::{critic_action, output_init}`; version 3 added the header's length and
-/// checksum (earlier files have no header and are refused as "not a checkpoint").
-const VERSION: u32 = 3;
+/// checksum (earlier files have no header and are refused as "not a checkpoint"); version
+/// 4 added `DdpgConfig::action_gradient`. Version 3 files still load, as `Plain`.
+const VERSION: u32 = 4;
+
+/// The oldest version [`unframe`] accepts.
+const OLDEST_READABLE: u32 = 3;
 
 /// Magic, version, payload length and payload CRC-32.
 const HEADER_LEN: usize = 8 + 4 + 8 + 4;
 
-/// What a checkpoint file holds.
+/// What a checkpoint file holds; `C` is the config as its version lays it out.
 #[derive(Serialize, Deserialize)]
-struct AgentFile {
-    config: DdpgConfig,
+struct AgentFile<C = DdpgConfig> {
+    config: C,
     obs_dim: usize,
     act_dim: usize,
     env_steps: u64,
@@ -141,11 +145,18 @@ impl<A: Actor> Ddpg<A> {
             path: path.to_path_buf(),
             source,
         })?;
-        let payload = unframe(path, &bytes)?;
-        let file: AgentFile = postcard::from_bytes(payload).map_err(|e| DdpgError::Format {
+        let (version, payload) = unframe(path, &bytes)?;
+        let decoding = |e: postcard::Error| DdpgError::Format {
             path: path.to_path_buf(),
             detail: format!("decoding the agent: {e}"),
-        })?;
+        };
+        let file: AgentFile = if version == OLDEST_READABLE {
+            postcard::from_bytes::<AgentFile<ConfigV3>>(payload)
+                .map_err(decoding)?
+                .upgrade()
+        } else {
+            postcard::from_bytes(payload).map_err(decoding)?
+        };
         let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
         if (file.obs_dim, file.act_dim) != (obs, act) {
             return Err(DdpgError::Shape {
@@ -206,6 +217,67 @@ impl<A: Actor> Ddpg<A> {
     }
 }
 
+/// [`DdpgConfig`] as version 3 laid it out, before `action_gradient`.
+#[derive(Deserialize)]
+struct ConfigV3 {
+    hidden: [usize; 2],
+    buffer_size: usize,
+    batch_size: usize,
+    gamma: f32,
+    tau: f32,
+    lr_actor: f64,
+    lr_critic: f64,
+    learning_starts: usize,
+    ou_mu: f32,
+    ou_theta: f32,
+    ou_sigma: f32,
+    ou_steps: u64,
+    checkpoint_every: u64,
+    seed: u64,
+    critic_action: crate::networks::CriticAction,
+    output_init: crate::networks::OutputInit,
+}
+
+impl AgentFile<ConfigV3> {
+    fn upgrade(self) -> AgentFile {
+        let c = self.config;
+        AgentFile {
+            config: DdpgConfig {
+                hidden: c.hidden,
+                buffer_size: c.buffer_size,
+                batch_size: c.batch_size,
+                gamma: c.gamma,
+                tau: c.tau,
+                lr_actor: c.lr_actor,
+                lr_critic: c.lr_critic,
+                learning_starts: c.learning_starts,
+                ou_mu: c.ou_mu,
+                ou_theta: c.ou_theta,
+                ou_sigma: c.ou_sigma,
+                ou_steps: c.ou_steps,
+                checkpoint_every: c.checkpoint_every,
+                seed: c.seed,
+                critic_action: c.critic_action,
+                output_init: c.output_init,
+                action_gradient: crate::config::ActionGradient::Plain,
+            },
+            obs_dim: self.obs_dim,
+            act_dim: self.act_dim,
+            env_steps: self.env_steps,
+            updates: self.updates,
+            noise: self.noise,
+            sampling: self.sampling,
+            actor: self.actor,
+            critic: self.critic,
+            target_actor: self.target_actor,
+            target_critic: self.target_critic,
+            actor_optim: self.actor_optim,
+            critic_optim: self.critic_optim,
+            buffer: self.buffer,
+        }
+    }
+}
+
 /// The header followed by `payload`.
 fn frame(payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
@@ -217,9 +289,9 @@ fn frame(payload: &[u8]) -> Vec<u8> {
     out
 }
 
-/// The payload of a file made by [`frame`], after checking magic, version, length and
-/// checksum, in that order.
-fn unframe<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a [u8], DdpgError> {
+/// The version and payload of a file made by [`frame`], after checking magic, version,
+/// length and checksum, in that order.
+fn unframe<'a>(path: &Path, bytes: &'a [u8]) -> Result<(u32, &'a [u8]), DdpgError> {
     let path_buf = || path.to_path_buf();
     let magic_len = bytes.len().min(MAGIC.len());
     if bytes[..magic_len] != MAGIC[..magic_len] {
@@ -234,7 +306,7 @@ fn unframe<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a [u8], DdpgError> {
     }
     let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
     let version = word(8);
-    if version != VERSION {
+    if !(OLDEST_READABLE..=VERSION).contains(&version) {
         return Err(DdpgError::Version {
             path: path_buf(),
             found: version,
@@ -258,7 +330,7 @@ fn unframe<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a [u8], DdpgError> {
             computed,
         });
     }
-    Ok(payload)
+    Ok((version, payload))
 }
 
 /// Writes `bytes` to a fresh temporary file beside `path`, flushes it, renames it over
@@ -291,6 +363,35 @@ mod tests {
         let path = Path::new("agent.ddpg");
         let framed = frame(b"payload");
         assert_eq!(framed.len(), HEADER_LEN + 7);
-        assert_eq!(unframe(path, &framed).unwrap(), b"payload");
+        assert_eq!(unframe(path, &framed).unwrap(), (VERSION, &b"payload"[..]));
+    }
+
+    #[test]
+    fn a_version_3_file_loads_with_the_plain_action_gradient() {
+        let device = burn::tensor::Device::flex();
+        let config = DdpgConfig::thesis().with_seed(5);
+        let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
+        let dir = tempfile::tempdir().unwrap();
+        let v4 = dir.path().join("v4.ddpg");
+        saved.save(&v4, false).unwrap();
+        // Version 3's payload is version 4's without the config's last field, the
+        // action gradient's variant index (one byte, 0 for `Plain`).
+        let (_, payload) = unframe(&v4, &std::fs::read(&v4).unwrap())
+            .map(|(v, p)| (v, p.to_vec()))
+            .unwrap();
+        let end = postcard::to_stdvec(&config).unwrap().len();
+        assert_eq!(payload[end - 1], 0);
+        let mut old = payload[..end - 1].to_vec();
+        old.extend_from_slice(&payload[end..]);
+        let mut framed = frame(&old);
+        framed[8..12].copy_from_slice(&OLDEST_READABLE.to_le_bytes());
+        let v3 = dir.path().join("v3.ddpg");
+        std::fs::write(&v3, framed).unwrap();
+
+        let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
+        loaded.load(&v3).unwrap();
+        assert_eq!(loaded.config(), &config);
+        let obs = [0.1, -0.2, 0.3];
+        assert_eq!(loaded.act(&obs, false), saved.act(&obs, false));
     }
 }

@@ -48,6 +48,35 @@ pub struct DdpgConfig {
     /// Output-layer initialisation of actor and critic (the thesis does not say).
     #[serde(default)]
     pub output_init: OutputInit,
+    /// How the actor follows the critic's ∂Q/∂a; the thesis's is [`ActionGradient::Plain`].
+    #[serde(default)]
+    pub action_gradient: ActionGradient,
+}
+
+/// How the actor update uses the critic's action gradient ∂Q/∂a.
+///
+/// Beyond the thesis, opt-in: an actor whose tanh outputs saturate gets almost no gradient
+/// back from them (1 − tanh² → 0), so a saturated throttle or steering lock stays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ActionGradient {
+    /// ∂Q/∂a as it is (Lillicrap et al. 2015; the thesis).
+    #[default]
+    Plain,
+    /// Hausknecht & Stone (2016), "inverting gradients": each component of ∂Q/∂a is scaled
+    /// by the room left towards the bound it points to, `(1 − a)/2` upwards and `(a + 1)/2`
+    /// downwards, so the update slows before a bound instead of pushing into saturation.
+    Inverted,
+}
+
+impl ActionGradient {
+    /// The update-direction scale for `gradient` at the action `action`, both in [−1, 1] space.
+    pub fn scale(self, action: f32, gradient: f32) -> f32 {
+        match self {
+            ActionGradient::Plain => 1.0,
+            ActionGradient::Inverted if gradient > 0.0 => (1.0 - action) / 2.0,
+            ActionGradient::Inverted => (action + 1.0) / 2.0,
+        }
+    }
 }
 
 impl DdpgConfig {
@@ -73,6 +102,7 @@ impl DdpgConfig {
             seed: 0,
             critic_action: CriticAction::default(),
             output_init: OutputInit::default(),
+            action_gradient: ActionGradient::Plain,
         }
     }
 
@@ -86,5 +116,21 @@ impl DdpgConfig {
 impl Default for DdpgConfig {
     fn default() -> Self {
         Self::thesis()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverted_gradients_shrink_towards_the_bound_they_point_to() {
+        let inverted = ActionGradient::Inverted;
+        assert_eq!(inverted.scale(1.0, 0.5), 0.0, "no push past +1");
+        assert_eq!(inverted.scale(1.0, -0.5), 1.0, "full pull back from +1");
+        assert_eq!(inverted.scale(-1.0, -0.5), 0.0, "no push past -1");
+        assert_eq!(inverted.scale(0.0, 0.5), 0.5);
+        assert_eq!(inverted.scale(0.5, 0.5), 0.25);
+        assert_eq!(ActionGradient::Plain.scale(1.0, 0.5), 1.0);
     }
 }

@@ -21,7 +21,7 @@ use burn::optim::GradientsParams;
 use burn::tensor::{DType, Device, Tensor, TensorData};
 use rand_chacha::ChaCha8Rng;
 
-use crate::config::DdpgConfig;
+use crate::config::{ActionGradient, DdpgConfig};
 use crate::error::{DdpgError, Divergence};
 use crate::fused_adam::{OptimizerSlot, adam};
 use crate::host::{f32_buffer, f32s, f32s_mut};
@@ -253,11 +253,33 @@ impl<A: Actor> Ddpg<A> {
         // Actor: ascend Q(s, μ(s)) through the freshly updated critic. The critic's own
         // weights need no gradient here, only the path through its input.
         let frozen_critic = self.critic.clone().no_grad();
-        let actor_loss = frozen_critic
-            .forward(obs.clone(), self.actor.forward(obs))
-            .mean()
-            .neg();
-        let actor_value = self.finite(actor_loss.clone(), "actor loss")?;
+        let action = self.actor.forward(obs.clone());
+        let (actor_loss, actor_value) = match self.config.action_gradient {
+            ActionGradient::Plain => {
+                let loss = frozen_critic.forward(obs, action).mean().neg();
+                let value = self.finite(loss.clone(), "actor loss")?;
+                (loss, value)
+            }
+            ActionGradient::Inverted => {
+                // ∂Q/∂a at a leaf copy of the actions, scaled per component as
+                // `ActionGradient::scale`, then pushed through the actor as the constant
+                // of a surrogate loss −Σ a·g, whose parameter gradient is −Σ g·∂a/∂θ.
+                let leaf = action.clone().detach().require_grad();
+                let q = frozen_critic.forward(obs, leaf.clone()).mean();
+                let value = self.finite(q.clone().neg(), "actor loss")?;
+                let dq = leaf
+                    .grad(&q.backward())
+                    .expect("the action leaf keeps its gradient");
+                let a = action.clone().inner();
+                let upwards = dq.clone().greater_elem(0.0);
+                let room = a
+                    .clone()
+                    .add_scalar(1.0)
+                    .mask_where(upwards, a.neg().add_scalar(1.0))
+                    .div_scalar(2.0);
+                ((action * (dq * room)).sum().neg(), value)
+            }
+        };
         let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
         let (optim, lr) = (&mut self.actor_optim.0, self.config.lr_actor);
         in_place(&mut self.actor, |actor| {
