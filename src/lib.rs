@@ -18,6 +18,7 @@
 //! - [`racing_task`]: the racing environment as the learners' environment trait.
 //! - [`progress`]: the progress bar, a stage at a time.
 //! - [`trace`]: one lap step by step, as CSV and as a driving picture.
+//! - [`track_source`]: a track by built-in name, TORCS XML or `import-track` JSON.
 //! - [`drive`]: the reference bot's races (`erl-racing drive`).
 //! - [`atomic`]: writes that must not be lost.
 //! - [`fault`]: the injected crash the kill-and-resume tests use.
@@ -42,4 +43,5 @@ pub mod selection;
 pub mod study;
 pub mod task;
 pub mod trace;
+pub mod track_source;
 pub mod train;

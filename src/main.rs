@@ -74,7 +74,8 @@ enum Command {
         /// The run directory (e.g. docs/results/runs/erl-seed1).
         #[arg(long)]
         agent: PathBuf,
-        /// Built-in track to drive.
+        /// The track to drive: a built-in name, a TORCS track XML file or the JSON
+        /// `import-track` writes.
         #[arg(long, default_value = "e-track-2")]
         track: String,
         /// Drive the run's last agent instead of its best (fastest selection lap).
@@ -122,8 +123,9 @@ enum Command {
         /// Drive the built-in bot (the reference driver; the only driver `drive` has today).
         #[arg(long, required = true)]
         bot: bool,
-        /// Built-in track name (e-track-2, e-track-5, alpine-1, forza) or a TORCS track XML
-        /// file; repeat for several. Default: every built-in track.
+        /// Built-in track name (e-track-2, e-track-5, alpine-1, forza), a TORCS track XML
+        /// file or the JSON `import-track` writes; repeat for several. Default: every
+        /// built-in track.
         #[arg(long = "track")]
         tracks: Vec<String>,
         /// Laps per race, from the grid.
@@ -132,7 +134,7 @@ enum Command {
     },
     /// Run an SCR-compatible UDP server on 127.0.0.1 that any SCR client can race on.
     Serve {
-        /// Built-in track name or TORCS track XML file.
+        /// Built-in track name, TORCS track XML file or the JSON `import-track` writes.
         #[arg(long, default_value = "e-track-2")]
         track: String,
         /// First UDP port; client k gets port + k (scr_server's base port is 3001).
@@ -170,13 +172,8 @@ enum Command {
     },
 }
 
-fn load_track(name: &str) -> Result<Track> {
-    if name.ends_with(".xml") {
-        Track::from_torcs_xml(name).with_context(|| format!("cannot import TORCS track {name}"))
-    } else {
-        // The error names the built-in tracks.
-        Ok(Track::builtin(name)?)
-    }
+fn load_track(spec: &str) -> Result<Track> {
+    Ok(erl_racing::track_source::load(spec)?.as_ref().clone())
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -265,7 +262,7 @@ fn trace(agent: &Path, track: &str, last: bool, out: Option<PathBuf>) -> Result<
         );
     }
     let pick = if last { Pick::Last } else { Pick::Best };
-    let map = Track::builtin(track)?;
+    let map = load_track(track)?;
     let lap = erl_racing::trace::record_agent_lap(agent, &map, pick)?;
     let bot = erl_racing::trace::record_bot_lap(&map);
     let (png, csv) = match out {

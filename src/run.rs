@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use indicatif::MultiProgress;
 use scr_env::UdpLink;
-use scr_sim::track::Track;
 
 use crate::episode_log::{EpisodeLog, EpisodeRecord};
 use crate::evaluate::{THESIS_TRACKS, bot_lap, evaluation_lap, lap_on};
@@ -53,6 +52,14 @@ pub struct RunArgs {
     /// time, from the server's own track and start [default: embedded].
     #[arg(long)]
     pub link: Option<LinkSpec>,
+    /// The training track: a built-in name, a TORCS track XML file or the JSON
+    /// `import-track` writes [default: e-track-2, the thesis's].
+    #[arg(long, value_name = "TRACK")]
+    pub track: Option<String>,
+    /// A track of the evaluation laps after training, named as --track; repeat for
+    /// several [default: e-track-2, e-track-5, alpine-1, forza, the thesis's].
+    #[arg(long = "eval-track", value_name = "TRACK")]
+    pub eval_tracks: Vec<String>,
     /// Steps an episode may last at most [default: the task's, 8000 for laps, 1000 for
     /// thesis-text].
     #[arg(long, value_name = "STEPS")]
@@ -94,6 +101,20 @@ impl RunArgs {
         self.seed.unwrap_or(DEFAULT_SEED)
     }
 
+    /// The evaluation tracks given, or the thesis's four.
+    fn eval_tracks(&self) -> Vec<String> {
+        if self.eval_tracks.is_empty() {
+            THESIS_TRACKS.map(str::to_owned).to_vec()
+        } else {
+            self.eval_tracks.clone()
+        }
+    }
+
+    /// The training track given, or the thesis's.
+    fn track(&self) -> &str {
+        self.track.as_deref().unwrap_or(THESIS_TRACKS[0])
+    }
+
     /// The settings given on the command line, each with its flag as typed: the one list
     /// a new config flag joins.
     pub fn settings(&self) -> Result<Vec<(String, Setting)>> {
@@ -125,6 +146,20 @@ impl RunArgs {
             given.push((
                 format!("--ddpg-config {}", path.display()),
                 Setting::Ddpg(table),
+            ));
+        }
+        if let Some(track) = &self.track {
+            given.push((format!("--track {track}"), Setting::Track(track.clone())));
+        }
+        if !self.eval_tracks.is_empty() {
+            let flags: Vec<String> = self
+                .eval_tracks
+                .iter()
+                .map(|t| format!("--eval-track {t}"))
+                .collect();
+            given.push((
+                flags.join(" "),
+                Setting::EvalTracks(self.eval_tracks.clone()),
             ));
         }
         if let Some(steps) = self.max_steps {
@@ -260,9 +295,21 @@ pub fn train_algorithm(algorithm: Algorithm, args: &RunArgs) -> Result<Trained> 
     }
 }
 
+/// The shared part of the config stored in the run directory `run`.
+fn stored_experiment(run: &Path) -> Result<crate::train::Experiment> {
+    let (_, stored): (_, toml::Value) = RunDir::read(run)?;
+    let config = || run.join(files::CONFIG).display().to_string();
+    stored
+        .get("experiment")
+        .cloned()
+        .with_context(|| format!("{} has no [experiment]", config()))?
+        .try_into()
+        .with_context(config)
+}
+
 /// Evaluates the agent `pick` names of the run in `run`: on the embedded simulator, one
-/// lap of each of the thesis's tracks; over UDP, one lap of the server's track (named
-/// `track` in the table).
+/// lap of each of the run's evaluation tracks (the thesis's four unless `--eval-track`
+/// said otherwise); over UDP, one lap of the server's track (named `track` in the table).
 pub fn evaluate_run(
     run: &Path,
     pick: Pick,
@@ -273,10 +320,11 @@ pub fn evaluate_run(
     let label = agent.label();
     let driver = driver(run, pick)?;
     let laps: Vec<LapResult> = match link {
-        LinkSpec::Embedded => THESIS_TRACKS
+        LinkSpec::Embedded => stored_experiment(run)?
+            .eval_tracks
             .iter()
-            .map(|name| {
-                let track = Track::builtin(name)?;
+            .map(|spec| {
+                let track = crate::track_source::load(spec)?;
                 Ok(evaluation_lap(label, &track, agent.policy()?.as_mut())?)
             })
             .collect::<Result<_>>()?,
@@ -330,8 +378,9 @@ fn finish(dir: &mut RunDir) -> Result<Trained> {
     dir.finish()?;
     let label = run_label(dir.path())?;
     let curve = dir.file(files::LEARNING_CURVE);
+    let track = crate::track_source::load(&stored_experiment(dir.path())?.track)?;
     let drawn = run_curve(&label, dir.path()).and_then(|c| {
-        learning_curves(&curve, &format!("{label} on e-track-2"), &[c])
+        learning_curves(&curve, &format!("{label} on {}", track.name()), &[c])
             .map_err(|e| anyhow::anyhow!("{e}"))
     });
     if let Err(e) = drawn {
@@ -381,8 +430,8 @@ pub fn compare(args: &RunArgs) -> Result<Vec<LapResult>> {
     });
     let trained = trained.into_iter().collect::<Result<Vec<_>>>()?;
     let mut laps: Vec<LapResult> = Vec::new();
-    for name in THESIS_TRACKS {
-        laps.push(bot_lap(&Track::builtin(name)?));
+    for spec in args.eval_tracks() {
+        laps.push(bot_lap(&*crate::track_source::load(&spec)?));
     }
     let mut curves = Vec::new();
     for run in &trained {
@@ -394,9 +443,10 @@ pub fn compare(args: &RunArgs) -> Result<Vec<LapResult>> {
     }
     laptimes::write(&out, &laps)?;
     let chart = out.join(files::LEARNING_CURVES);
+    let track = crate::track_source::load(args.track())?;
     if let Err(e) = learning_curves(
         &chart,
-        "NEAT, DDPG, ERL and iterative ERL on e-track-2",
+        &format!("NEAT, DDPG, ERL and iterative ERL on {}", track.name()),
         &curves,
     ) {
         eprintln!("warning: cannot draw {}: {e}", chart.display());
@@ -456,8 +506,8 @@ pub fn study(
         anyhow::bail!("no run of the study finished");
     }
     let mut rows = aggregate(&runs)?;
-    for name in THESIS_TRACKS {
-        let bot = bot_lap(&Track::builtin(name)?);
+    for spec in args.eval_tracks() {
+        let bot = bot_lap(&*crate::track_source::load(&spec)?);
         rows.push(crate::study::AggregateRow {
             learner: bot.agent.clone(),
             track: bot.track.clone(),

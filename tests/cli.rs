@@ -161,3 +161,48 @@ fn trace_refuses_a_picture_that_is_not_a_png_before_driving() {
         "no CSV before the refusal"
     );
 }
+
+#[test]
+fn track_and_eval_tracks_take_names_and_files_and_are_recorded() {
+    let tmp = tempfile::tempdir().unwrap();
+    let json = tmp.path().join("my-forza.json");
+    let forza = scr_sim::track::Track::builtin("forza").unwrap();
+    std::fs::write(&json, forza.data().to_json()).unwrap();
+    let json = json.to_str().unwrap();
+
+    let refused = tmp.path().join("refused");
+    let out = erl_racing(&["train", "neat", "--track", "e-track-9"], Some(&refused));
+    assert!(!out.status.success());
+    let message = stderr(&out);
+    assert!(
+        message.contains("--track e-track-9") && message.contains("e-track-2"),
+        "{message}"
+    );
+    assert!(!refused.exists());
+
+    let run = tmp.path().join("run");
+    #[rustfmt::skip]
+    let args = [
+        "train", "neat", "--quiet", "--task", "thesis-text", "--episodes", "30",
+        "--max-steps", "30", "--track", "e-track-5", "--eval-track", "e-track-5",
+        "--eval-track", json,
+    ];
+    let out = erl_racing(&args, Some(&run));
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (_, config): (Manifest, toml::Value) = RunDir::read(&run).unwrap();
+    assert_eq!(config["experiment"]["track"].as_str(), Some("e-track-5"));
+    let eval: Vec<&str> = config["experiment"]["eval_tracks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_str().unwrap())
+        .collect();
+    assert_eq!(eval, ["e-track-5", json]);
+    let table = std::fs::read_to_string(run.join(files::LAPTIMES_CSV)).unwrap();
+    let tracks: Vec<&str> = table
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(tracks, ["e-track-5", "forza"], "{table}");
+}

@@ -6,7 +6,6 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
 use ddpg_burn::{Actor, Ddpg, DdpgConfig, DdpgError, MlpActor, Transition};
-use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::episode_log::EpisodeRecord;
@@ -90,7 +89,7 @@ pub fn train(
         exp.ddpg.clone(),
         &Device::flex(),
     );
-    let track = Track::builtin(&exp.experiment.track)?;
+    let track = crate::track_source::load(&exp.experiment.track)?;
     train_actor(
         dir,
         exp,

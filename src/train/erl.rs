@@ -14,7 +14,6 @@ use burn::tensor::Device;
 use ddpg_burn::{Ddpg, DdpgConfig};
 use erl_bridge::{ConvertOptions, GenomeActor};
 use neat_core::{Config, Genome};
-use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
@@ -202,7 +201,7 @@ pub fn train(
     {
         genome_file::write(&dir.file(files::BEST_TRAINED_GENOME), &evolved)?;
     }
-    let track = Track::builtin(&exp.experiment.track)?;
+    let track = crate::track_source::load(&exp.experiment.track)?;
     let on_checkpoint = |agent: &Ddpg<GenomeActor>, episode: u64| -> Result<()> {
         let trained = write_trained(agent)?;
         let mut policy = FrozenPolicy(agent.actor().to_frozen());

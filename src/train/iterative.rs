@@ -16,7 +16,6 @@ use erl_bridge::schedule::iterative::{IterativeConfig, IterativeErl, Round, Roun
 use erl_bridge::schedule::{EpisodeReport, Stall};
 use erl_bridge::{ConvertOptions, GenomeActor};
 use neat_core::{Config, Genome, Population};
-use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
@@ -245,7 +244,7 @@ pub fn train(
 ) -> Result<Genome> {
     let config = exp.schedule()?;
     let neat = Config::from_str(&exp.neat_ini)?;
-    let track = Track::builtin(&exp.experiment.track)?;
+    let track = crate::track_source::load(&exp.experiment.track)?;
     let device = Device::flex();
     let progress = resume(dir)?;
     check_episodes(dir, progress.episodes_done, PROGRESS, true)?;

@@ -66,6 +66,10 @@ pub enum Setting {
     Link(LinkSpec),
     /// `--task`: the racing task's preset (its environment with it).
     Task(TaskPreset),
+    /// `--track`: the training track ([`crate::track_source`]).
+    Track(String),
+    /// `--eval-track`, repeated: the tracks of the evaluation laps.
+    EvalTracks(Vec<String>),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--neat-config`: the NEAT config's INI text (checked to parse).
@@ -106,6 +110,18 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 if self.experiment().task != *task {
                     self.set_task(*task);
                 }
+                Ok(())
+            }
+            Setting::Track(track) => {
+                crate::track_source::load(track)?;
+                self.experiment_mut().track = track.clone();
+                Ok(())
+            }
+            Setting::EvalTracks(tracks) => {
+                for track in tracks {
+                    crate::track_source::load(track)?;
+                }
+                self.experiment_mut().eval_tracks = tracks.clone();
                 Ok(())
             }
             Setting::MaxSteps(0) => bail!("an episode needs at least 1 step"),

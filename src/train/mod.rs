@@ -21,7 +21,6 @@ use std::time::Instant;
 
 use anyhow::Context;
 use scr_env::{EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, UdpConfig, UdpLink};
-use scr_sim::track::Track;
 use scr_sim::world::SimConfig;
 use serde::{Deserialize, Serialize};
 
@@ -34,8 +33,14 @@ use crate::task::TaskPreset;
 /// What every experiment shares: where it trains, how long, and the task.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Experiment {
-    /// Built-in track name (the thesis trained on `e-track-2`).
+    /// The training track, as `--track` named it: a built-in name (the thesis trained on
+    /// `e-track-2`), a TORCS track XML file or the JSON `import-track` writes
+    /// ([`crate::track_source`]).
     pub track: String,
+    /// The tracks of the evaluation laps after training, named as `track` is; runs
+    /// written before `--eval-track` read back as the thesis's four.
+    #[serde(default = "thesis_tracks")]
+    pub eval_tracks: Vec<String>,
     /// Training episodes (the thesis: 2500 for each learner).
     pub episodes: u64,
     /// Master seed: episode `k` starts from the position drawn by `episode_seed(seed, k)`.
@@ -51,6 +56,11 @@ pub struct Experiment {
     pub env: EnvConfig,
 }
 
+/// The thesis's evaluation tracks (its Table 5).
+fn thesis_tracks() -> Vec<String> {
+    crate::evaluate::THESIS_TRACKS.map(str::to_owned).to_vec()
+}
+
 impl Experiment {
     /// The thesis's setup: e-track-2, 2500 episodes, the thesis's task read literally,
     /// seed `seed`.
@@ -62,6 +72,7 @@ impl Experiment {
     pub fn with_task(seed: u64, task: TaskPreset) -> Self {
         Self {
             track: "e-track-2".to_owned(),
+            eval_tracks: thesis_tracks(),
             episodes: 2500,
             seed,
             link: LinkSpec::Embedded,
@@ -81,7 +92,7 @@ impl Experiment {
     pub fn make_env(&self) -> anyhow::Result<RacingEnv<Box<dyn Link + Send>>> {
         let link: Box<dyn Link + Send> = match &self.link {
             LinkSpec::Embedded => {
-                let track = Track::builtin(&self.track)?;
+                let track = crate::track_source::load(&self.track)?;
                 Box::new(SimLink::new(
                     track,
                     SimConfig::default(),

@@ -95,7 +95,7 @@ pub fn train(
     let mut log = dir.episode_log()?;
     let started = Instant::now();
     let mut best: Option<Genome> = population.best_genome().cloned();
-    let track = scr_sim::track::Track::builtin(&exp.experiment.track)?;
+    let track = crate::track_source::load(&exp.experiment.track)?;
     while unfinished_stage(&population, generations) {
         let base = progress.episodes_done;
         let mut finished: Vec<(u64, scr_env::EpisodeStats)> = Vec::new();
