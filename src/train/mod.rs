@@ -246,7 +246,7 @@ pub(crate) fn mismatch(
     .into()
 }
 
-pub use ddpg_burn::episode_seed;
+pub use scr_env::episode_seed;
 
 /// The row of `episodes.csv` for a finished episode.
 pub fn record(

@@ -71,8 +71,9 @@ pub enum TrainError<E: std::error::Error + 'static> {
 
 /// Seed of episode `k` of a run seeded `seed`: unrelated seeds for nearby episodes
 /// (SplitMix64's finaliser). [`train`] counts `k` in environment steps, so that a resumed
-/// run resets its environment exactly as an uninterrupted one; erl-bridge's schedules and
-/// the erl-racing harness count episodes. Committed runs replay only while it stays the same.
+/// run resets its environment exactly as an uninterrupted one; erl-bridge's schedules,
+/// which run DDPG's episodes, count episodes. Committed runs replay only while it stays
+/// the same (scr-env's `episode_seed`, for the harness's NEAT and DDPG, gives the same).
 pub fn episode_seed(seed: u64, k: u64) -> u64 {
     let mut z = seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);

@@ -297,9 +297,35 @@ impl<L: Link> RacingEnv<L> {
     }
 }
 
+/// The reset seed of episode `k` of a run seeded `seed`: unrelated seeds for nearby
+/// episodes (SplitMix64's finaliser), so that episode `k` starts at the same place
+/// however the run was split by resumes. Committed runs replay only while it stays the
+/// same. (ddpg-burn's `train` keeps its own, over its step count.)
+pub fn episode_seed(seed: u64, k: u64) -> u64 {
+    let mut z = seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn episode_seeds_are_pinned() {
+        // The stream committed runs replay; ddpg-burn's own copy gives the same values.
+        let got = [episode_seed(1, 0), episode_seed(1, 1), episode_seed(7, 200)];
+        assert_eq!(
+            got,
+            [
+                0x5692_161d_100b_05e5,
+                0xe4d9_7177_1b65_2c20,
+                0x9620_fdc5_2938_a82a
+            ],
+            "{got:x?}"
+        );
+    }
 
     #[test]
     fn a_config_file_overrides_only_the_keys_it_names() {

@@ -41,7 +41,7 @@ mod wire;
 pub use action::{ACTION_SIZE, ActionMapping, GearShifter};
 #[cfg(feature = "burn-rl")]
 pub use burn_rl::BurnEnv;
-pub use env::{EnvConfig, RacingEnv, Step, StepInfo};
+pub use env::{EnvConfig, RacingEnv, Step, StepInfo, episode_seed};
 pub use error::EnvError;
 pub use laps::LapEvent;
 pub use launcher::TorcsLauncher;
