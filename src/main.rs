@@ -132,8 +132,18 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         laps: u32,
     },
-    /// Run an SCR-compatible UDP server on 127.0.0.1 that any SCR client can race on.
+    /// Run an SCR-compatible UDP server that any SCR client can race on. Each port
+    /// listens only to the client that identified; a silent client loses its race to
+    /// the next one (docs/torcs.md).
     Serve {
+        /// Local address to listen on (0.0.0.0 or the host's own address serves other
+        /// hosts).
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+        /// End the race of a client silent this long, in seconds, and wait for the next
+        /// client's identification (0: never, as scr_server).
+        #[arg(long, default_value_t = 10.0)]
+        silence_s: f64,
         /// Built-in track name, TORCS track XML file or the JSON `import-track` writes.
         #[arg(long, default_value = "e-track-2")]
         track: String,
@@ -213,6 +223,8 @@ fn run(cli: Cli) -> Result<()> {
             laps,
         } => drive(tracks, laps),
         Command::Serve {
+            bind,
+            silence_s,
             track,
             port,
             clients,
@@ -223,7 +235,12 @@ fn run(cli: Cli) -> Result<()> {
             verbose,
         } => {
             let start = random_start_seed.map_or(Start::Grid, |seed| Start::Random { seed });
+            if !(silence_s.is_finite() && silence_s >= 0.0) {
+                bail!("--silence-s must be a number of seconds ≥ 0, not {silence_s}");
+            }
             let options = ServerOptions {
+                address: bind,
+                silence_limit: (silence_s > 0.0).then(|| Duration::from_secs_f64(silence_s)),
                 clients,
                 timeout: Duration::from_millis(timeout_ms),
                 real_time,
@@ -359,13 +376,21 @@ fn drive(names: Vec<String>, laps: u32) -> Result<()> {
 
 fn serve(track: Track, port: u16, options: ServerOptions) -> Result<()> {
     let name = track.name().to_owned();
+    let address = options.address;
     let server = Server::bind(track, port, options).context("cannot start the SCR server")?;
     eprintln!(
-        "serving {name} on 127.0.0.1 ports {:?}; Ctrl-C to stop",
+        "serving {name} on {address} ports {:?}; Ctrl-C to stop",
         server.ports()
     );
     let sessions = server.run().context("the SCR server stopped")?;
-    eprintln!("{} session(s) ended", sessions.len());
+    for session in &sessions {
+        let c = session.counts;
+        eprintln!(
+            "port {}: {} races, {} ticks, {} timeouts, {} foreign datagrams dropped, \
+             {} races of silent clients ended",
+            c.port, c.races, c.ticks, c.timeouts, c.foreign, c.abandoned
+        );
+    }
     Ok(())
 }
 

@@ -206,3 +206,16 @@ fn track_and_eval_tracks_take_names_and_files_and_are_recorded() {
         .collect();
     assert_eq!(tracks, ["e-track-5", "forza"], "{table}");
 }
+
+#[test]
+fn serve_refuses_a_silence_that_is_not_a_duration_and_a_port_range_that_wraps() {
+    for silence in ["--silence-s=-1", "--silence-s=NaN", "--silence-s=inf"] {
+        let out = erl_racing(&["serve", silence], None);
+        assert!(!out.status.success());
+        let message = stderr(&out);
+        assert!(message.contains("--silence-s"), "{silence}: {message}");
+    }
+    let out = erl_racing(&["serve", "--port", "65535", "--clients", "3"], None);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("65535"), "{}", stderr(&out));
+}
