@@ -30,11 +30,16 @@ pub enum Starts {
     Configured,
     /// From the grid, at rest, when `reset`'s seed is a multiple of `grid_every`
     /// (episode seeds are hashed, so about one episode in `grid_every`); otherwise as
-    /// [`Starts::Random`]. Grid starts let long episodes meet a lap's speeds where the
-    /// evaluation lap meets them.
+    /// [`Starts::Random`], or under way if `at_speed` (scr-sim's `Start::Rolling`: a
+    /// random share of the speed the reference bot carries there). Grid starts let long
+    /// episodes meet a lap's speeds where the evaluation lap meets them; rolling starts
+    /// meet them at every bend.
     Mixed {
         /// One grid start in this many episodes, on average (`0` or `1`: every one).
         grid_every: u32,
+        /// Whether the other starts are under way rather than at rest.
+        #[serde(default)]
+        at_speed: bool,
     },
 }
 
@@ -44,7 +49,7 @@ impl Starts {
         match self {
             Starts::Random => false,
             Starts::Configured => true,
-            Starts::Mixed { grid_every } => seed.is_multiple_of(u64::from(grid_every.max(1))),
+            Starts::Mixed { grid_every, .. } => seed.is_multiple_of(u64::from(grid_every.max(1))),
         }
     }
 }
@@ -115,6 +120,7 @@ impl Link for SimLink {
             Starts::Random => self.world.reset(Start::Random { seed }),
             Starts::Configured => self.world.restart(),
             Starts::Mixed { .. } if self.starts.from_grid(seed) => self.world.reset(Start::Grid),
+            Starts::Mixed { at_speed: true, .. } => self.world.reset(Start::Rolling { seed }),
             Starts::Mixed { .. } => self.world.reset(Start::Random { seed }),
         }
         self.race_over = false;
@@ -184,7 +190,10 @@ mod tests {
 
     #[test]
     fn mixed_starts_put_one_episode_in_n_on_the_grid() {
-        let mixed = Starts::Mixed { grid_every: 4 };
+        let mixed = Starts::Mixed {
+            grid_every: 4,
+            at_speed: false,
+        };
         let grid = first_frame(Starts::Configured, 0);
         let mut on_grid = 0;
         for seed in [8_u64, 12, 400, 1_000_000] {
@@ -202,6 +211,28 @@ mod tests {
         let share = (0..10_000_u64).filter(|&s| mixed.from_grid(s)).count();
         assert_eq!(share, 2500);
         assert!(!Starts::Random.from_grid(0));
-        assert!(Starts::Mixed { grid_every: 0 }.from_grid(7));
+        assert!(
+            Starts::Mixed {
+                grid_every: 0,
+                at_speed: false
+            }
+            .from_grid(7)
+        );
+    }
+
+    #[test]
+    fn mixed_starts_at_speed_roll_off_the_grid_and_start_at_rest_on_it() {
+        let rolling = Starts::Mixed {
+            grid_every: 4,
+            at_speed: true,
+        };
+        assert_eq!(first_frame(rolling, 8), first_frame(Starts::Configured, 0));
+        let moving = [1_u64, 2, 3, 5, 7]
+            .map(|seed| first_frame(rolling, seed))
+            .iter()
+            .filter(|f| f.speed_x > 1.0)
+            .count();
+        assert!(moving >= 4, "{moving} of 5 rolling starts under way");
+        assert_eq!(first_frame(rolling, 3), first_frame(rolling, 3));
     }
 }

@@ -5,7 +5,8 @@
 //! ([`offroad_probe`]).
 //!
 //! Both drive from an SCR [`SensorFrame`] alone, so they run against real
-//! TORCS as well as against [`Simulation`](crate::world::Simulation).
+//! TORCS as well as against the simulator (which uses the bot's speed profile for
+//! rolling starts, so the arrow runs from `world` to `bot` only).
 
 pub mod offroad_probe;
 pub mod racing_line;

@@ -9,6 +9,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use scr_proto::{Action, SensorFrame};
 
+use crate::bot::{Bot, BotConfig, LineKind};
 use crate::car::{BarrierContact, BarrierSurface, Car, CarParams, Controls};
 use crate::race::{DistRaced, LapCounter, LapEvent, PHYSICS_DT, RaceClock, lap_time_limit};
 use crate::sensors::{self, SensorAngles};
@@ -25,6 +26,14 @@ pub enum Start {
     /// restart draws the next position of the same sequence.
     Random {
         /// The seed of the position sequence.
+        seed: u64,
+    },
+    /// As [`Start::Random`], but under way: straight ahead at a random share (uniform
+    /// in [0, 1)) of the speed the reference bot's profile allows there on the centre
+    /// line, in gear, with no countdown, so that training meets every bend at the
+    /// speeds a lap meets it with, not only the first one after the grid.
+    Rolling {
+        /// The seed of the position and speed sequence.
         seed: u64,
     },
     /// `dist` metres from the start line, `offset` metres left of the centre line.
@@ -129,6 +138,9 @@ pub struct Simulation {
     time_off_track: f64,
     /// Distance from the CG to the nearer barrier line at the last tick, m.
     barrier_clearance: f64,
+    /// The centre-line bot whose speed profile rolling starts draw from, built at the
+    /// first rolling start.
+    rolling_speeds: Option<Arc<Bot>>,
     /// The piece the last ground lookup found: the next lookup starts there.
     ground_hint: Cell<usize>,
 }
@@ -138,7 +150,7 @@ impl Simulation {
     pub fn new(track: impl Into<Arc<Track>>, config: SimConfig) -> Self {
         let track = track.into();
         let seed = match config.start {
-            Start::Random { seed } => seed,
+            Start::Random { seed } | Start::Rolling { seed } => seed,
             _ => 0,
         };
         let pose = track.grid_pose(0);
@@ -165,15 +177,17 @@ impl Simulation {
             time_off_track: 0.0,
             barrier_clearance: 0.0,
             ground_hint: Cell::new(here.piece),
+            rolling_speeds: None,
             track,
         };
         sim.restart();
         sim
     }
 
-    /// Restarts the race from `start` (a `Random` start reseeds the sequence).
+    /// Restarts the race from `start` (a `Random` or `Rolling` start reseeds the
+    /// sequence).
     pub fn reset(&mut self, start: Start) {
-        if let Start::Random { seed } = start {
+        if let Start::Random { seed } | Start::Rolling { seed } = start {
             self.rng = ChaCha8Rng::seed_from_u64(seed);
         }
         self.config.start = start;
@@ -182,17 +196,28 @@ impl Simulation {
 
     /// Restarts the race from the configured start, as `meta 1` does.
     pub fn restart(&mut self) {
-        let Pose { x, y, yaw } = self.start_pose();
+        let (Pose { x, y, yaw }, speed) = self.start_pose();
         let length = self.track.length();
-        self.car = Car::new(CarParams::trb1(), x, y, yaw);
-        self.clock = if self.config.countdown {
+        self.car = Car::rolling(CarParams::trb1(), x, y, yaw, speed);
+        // A car under way would stand still through a countdown (the body is frozen
+        // and the gear held in neutral), so a rolling start has none.
+        let rolling = matches!(self.config.start, Start::Rolling { .. });
+        self.clock = if self.config.countdown && !rolling {
             RaceClock::countdown()
         } else {
             RaceClock::running()
         };
         self.laps = LapCounter::new(length);
         self.dist_raced = DistRaced::new(length);
-        self.action = Action::default();
+        // Until the client's first action the held one keeps a rolling car in its gear.
+        self.action = Action {
+            gear: if rolling {
+                self.car.gear()
+            } else {
+                Action::default().gear
+            },
+            ..Action::default()
+        };
         self.here = self.track.locate(x, y, yaw);
         self.managed_time = self.clock.time();
         self.last_focus_time = f64::NEG_INFINITY;
@@ -211,17 +236,33 @@ impl Simulation {
         self.end_tick();
     }
 
-    fn start_pose(&mut self) -> Pose {
+    /// Where the next race starts, and at what speed (m/s).
+    fn start_pose(&mut self) -> (Pose, f64) {
         match self.config.start {
-            Start::Grid => self.track.grid_pose(0),
-            Start::At { dist, offset } => self.track.pose_at(dist, offset),
-            Start::Random { .. } => {
-                let dist = self.rng.random_range(0.0..self.track.length());
-                let half = 0.5 * self.track.width();
-                let offset = self.rng.random_range(-0.6..=0.6) * half;
-                self.track.pose_at(dist, offset)
+            Start::Grid => (self.track.grid_pose(0), 0.0),
+            Start::At { dist, offset } => (self.track.pose_at(dist, offset), 0.0),
+            Start::Random { .. } => (self.random_pose().1, 0.0),
+            Start::Rolling { .. } => {
+                let (dist, pose) = self.random_pose();
+                let share: f64 = self.rng.random_range(0.0..1.0);
+                let profile = self.rolling_speeds.get_or_insert_with(|| {
+                    let centre = BotConfig {
+                        line: LineKind::Centre,
+                        ..BotConfig::default()
+                    };
+                    Arc::new(Bot::with_config(&self.track, centre))
+                });
+                (pose, share * profile.target_speed(dist))
             }
         }
+    }
+
+    /// A random distance along the lap and a pose across the middle 60 % of the road.
+    fn random_pose(&mut self) -> (f64, Pose) {
+        let dist = self.rng.random_range(0.0..self.track.length());
+        let half = 0.5 * self.track.width();
+        let offset = self.rng.random_range(-0.6..=0.6) * half;
+        (dist, self.track.pose_at(dist, offset))
     }
 
     /// Sets the 19 range-finder angles, degrees (−90 = left), as a client's `init` does.

@@ -310,3 +310,83 @@ fn standing_still_past_the_lap_time_limit_eliminates_the_car() {
     let t = over_at.expect("never eliminated");
     assert!((t - 246.67).abs() < 0.05, "{t}");
 }
+
+#[test]
+fn rolling_starts_are_under_way_in_gear_below_the_bots_speed_and_seeded() {
+    use scr_sim::bot::{Bot, BotConfig, LineKind};
+    let track = Track::builtin("e-track-2").unwrap();
+    let centre = Bot::with_config(
+        &track,
+        BotConfig {
+            line: LineKind::Centre,
+            ..BotConfig::default()
+        },
+    );
+    let mut speeds = Vec::new();
+    for seed in 0..20 {
+        let mut s = sim(
+            "e-track-2",
+            SimConfig {
+                start: Start::Rolling { seed },
+                ..SimConfig::default()
+            },
+        );
+        let f = frame(&s);
+        assert!(f.cur_lap_time >= 0.0, "no countdown: {}", f.cur_lap_time);
+        let allowed = centre.target_speed(f.dist_from_start) * 3.6;
+        assert!(
+            f.speed_x <= allowed + 1.0,
+            "seed {seed}: {} km/h where the bot's profile allows {allowed}",
+            f.speed_x
+        );
+        if f.speed_x > 60.0 {
+            // In gear, the engine turning with the wheels below 80 % of the limiter
+            // (9584 in SCR units).
+            assert!(
+                f.gear >= 1 && f.rpm > 2000.0 && f.rpm <= 0.8 * 9584.0 + 1.0,
+                "seed {seed}: gear {} at {} rpm, {} km/h",
+                f.gear,
+                f.rpm,
+                f.speed_x
+            );
+            // Held straight with the throttle open, the car stays under way.
+            let go = Action {
+                accel: 1.0,
+                gear: f.gear,
+                ..Action::default()
+            };
+            for _ in 0..25 {
+                s.step(&go);
+            }
+            let later = frame(&s).speed_x;
+            assert!(
+                later > 0.8 * f.speed_x,
+                "seed {seed}: {} → {later} km/h",
+                f.speed_x
+            );
+        }
+        speeds.push(f.speed_x);
+    }
+    assert!(
+        speeds.iter().filter(|&&v| v > 100.0).count() >= 3,
+        "{speeds:?}"
+    );
+    assert!(
+        speeds.iter().filter(|&&v| v < 50.0).count() >= 3,
+        "{speeds:?}"
+    );
+    // The same seed, the same start, speed included.
+    let start = |seed| {
+        let s = sim(
+            "e-track-2",
+            SimConfig {
+                start: Start::Rolling { seed },
+                ..SimConfig::default()
+            },
+        );
+        let f = frame(&s);
+        (f.dist_from_start, f.speed_x)
+    };
+    assert_eq!(start(5), start(5));
+    assert_ne!(start(5), start(6));
+}

@@ -28,6 +28,14 @@ impl Gearbox {
         }
     }
 
+    /// In `gear`, clutch engaged, no shift in progress (a car already under way).
+    pub fn in_gear(gear: i32) -> Self {
+        Self {
+            gear,
+            ..Self::neutral()
+        }
+    }
+
     /// Whether the clutch is in its release phase (gear requests are ignored).
     pub fn is_releasing(&self) -> bool {
         self.releasing

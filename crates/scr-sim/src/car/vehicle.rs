@@ -100,6 +100,35 @@ impl Car {
         car
     }
 
+    /// A car under way at world position `(x, y)` with heading `yaw`, rolling straight
+    /// ahead at `speed` m/s: every wheel spinning at the road speed, in the lowest gear
+    /// that keeps the engine below 80 % of its limiter, the engine turning with the
+    /// wheels. What a rolling start needs to meet a bend at a lap's speed without a
+    /// run-up; `speed` 0 is [`Car::new`].
+    pub fn rolling(params: CarParams, x: f64, y: f64, yaw: f64, speed: f64) -> Self {
+        let mut car = Self::new(params, x, y, yaw);
+        let speed = speed.max(0.0);
+        if speed <= STILL {
+            return car;
+        }
+        let p = &car.params;
+        for i in 0..4 {
+            car.state.wheel_spin[i] = speed / p.wheel_radius[i];
+        }
+        car.spin_raw_prev = car.state.wheel_spin;
+        let axle = speed / p.wheel_radius[2];
+        let gear = (1..=6)
+            .find(|&g| axle * p.ratio(g) <= 0.8 * p.revs_limiter)
+            .unwrap_or(6);
+        car.gearbox = Gearbox::in_gear(gear);
+        car.engine.omega = (axle * p.ratio(gear)).clamp(p.tickover, p.revs_max);
+        car.state.engine_omega = car.engine.omega;
+        car.state.gear = gear;
+        car.state.vx = speed;
+        car.vel_world = (speed * yaw.cos(), speed * yaw.sin());
+        car
+    }
+
     /// Static loads and ride heights with the current fuel, so a new car
     /// starts at its rest height (TORCS settles it during the pre-start second).
     fn settle_loads(&mut self) {
