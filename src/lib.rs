@@ -15,6 +15,7 @@
 //! - [`genome_file`]: genomes as JSON files (`best-genome.json`).
 //! - [`drawing`]: genome drawings as DOT, and SVG/PNG where Graphviz is installed.
 //! - [`link`]: where a run drives (`embedded` or `udp://HOST:PORT`).
+//! - [`server_pool`]: several SCR servers, one persistent client each.
 //! - [`racing_task`]: the racing environment as the learners' environment trait.
 //! - [`progress`]: the progress bar, a stage at a time.
 //! - [`trace`]: one lap step by step, as CSV and as a driving picture.
@@ -40,6 +41,7 @@ pub mod run;
 pub mod run_dir;
 pub mod saved_agent;
 pub mod selection;
+pub mod server_pool;
 pub mod study;
 pub mod task;
 pub mod trace;

@@ -63,6 +63,16 @@ impl<'de> Deserialize<'de> for LinkSpec {
     }
 }
 
+/// The client settings for the server at `host_port`: scr-env's defaults, but the
+/// identification is repeated every 500 ms rather than 5 ms, since a repeat that arrives
+/// after the server answered is read as the race's first action.
+pub fn udp_config(host_port: &str) -> Result<scr_env::UdpConfig, scr_env::EnvError> {
+    Ok(scr_env::UdpConfig {
+        identify_retry: std::time::Duration::from_millis(500),
+        ..scr_env::UdpConfig::resolve(host_port)?
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

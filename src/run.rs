@@ -48,10 +48,21 @@ pub struct RunArgs {
     #[arg(long)]
     pub resume: bool,
     /// Train against an SCR server (`udp://HOST:PORT`: real TORCS with scr_server, or
-    /// `erl-racing serve`) instead of the embedded simulator; episodes then run one at a
-    /// time, from the server's own track and start [default: embedded].
+    /// `erl-racing serve`) instead of the embedded simulator, from the server's own track
+    /// and start; name that track with --track. Repeat for a pool of servers: NEAT races
+    /// a generation across them, one genome per server at a time; DDPG uses the first
+    /// [default: embedded].
     #[arg(long)]
-    pub link: Option<LinkSpec>,
+    pub link: Vec<LinkSpec>,
+    /// Start the process behind each SCR server with this command line (split as a shell
+    /// splits words; `{port}` becomes the server's port), e.g. a TORCS with the SCR patch
+    /// (docs/torcs.md).
+    #[arg(long, value_name = "COMMAND")]
+    pub torcs_command: Option<String>,
+    /// With --torcs-command: start a fresh process every this many episodes, as
+    /// gym_torcs does for TORCS's memory leak [default: only when it exited].
+    #[arg(long, value_name = "EPISODES", requires = "torcs_command")]
+    pub torcs_relaunch_every: Option<u32>,
     /// The training track: a built-in name, a TORCS track XML file or the JSON
     /// `import-track` writes [default: e-track-2, the thesis's].
     #[arg(long, value_name = "TRACK")]
@@ -171,8 +182,25 @@ impl RunArgs {
                 Setting::Episodes(episodes),
             ));
         }
-        if let Some(link) = &self.link {
-            given.push((format!("--link {link}"), Setting::Link(link.clone())));
+        if !self.link.is_empty() {
+            let udp = self.link.iter().any(|l| matches!(l, LinkSpec::Udp(_)));
+            if udp && self.track.is_none() && !self.resume {
+                bail!(
+                    "training against {}: say which track the server races with --track \
+                     NAME (the run records it; selection laps drive it on the embedded \
+                     simulator)",
+                    self.link[0]
+                );
+            }
+            let flags: Vec<String> = self.link.iter().map(|l| format!("--link {l}")).collect();
+            given.push((flags.join(" "), Setting::Links(self.link.clone())));
+        }
+        if let Some(line) = &self.torcs_command {
+            let torcs = crate::server_pool::TorcsCommand {
+                line: line.clone(),
+                relaunch_every: self.torcs_relaunch_every,
+            };
+            given.push((format!("--torcs-command {line}"), Setting::Torcs(torcs)));
         }
         Ok(given)
     }
@@ -329,7 +357,7 @@ pub fn evaluate_run(
             })
             .collect::<Result<_>>()?,
         LinkSpec::Udp(host_port) => {
-            let udp = UdpLink::connect(crate::train::udp_config(host_port)?)?;
+            let udp = UdpLink::connect(crate::link::udp_config(host_port)?)?;
             let lap = lap_on(label, track, udp, agent.policy()?.as_mut())
                 .with_context(|| format!("evaluation lap against {link}"))?;
             vec![lap]

@@ -219,3 +219,42 @@ fn serve_refuses_a_silence_that_is_not_a_duration_and_a_port_range_that_wraps() 
     assert!(!out.status.success());
     assert!(stderr(&out).contains("65535"), "{}", stderr(&out));
 }
+
+#[test]
+fn a_run_over_udp_names_its_track_and_links_are_checked_before_a_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    for (args, says) in [
+        (vec!["--link", "udp://127.0.0.1:3001"], "--track"),
+        (
+            vec![
+                "--track",
+                "e-track-5",
+                "--link",
+                "udp://127.0.0.1:3001",
+                "--link",
+                "udp://127.0.0.1:3001",
+            ],
+            "given twice",
+        ),
+        (
+            vec![
+                "--track",
+                "e-track-5",
+                "--link",
+                "embedded",
+                "--link",
+                "udp://127.0.0.1:3001",
+            ],
+            "mixed",
+        ),
+    ] {
+        let mut all = vec!["train", "neat"];
+        all.extend(args);
+        let out = erl_racing(&all, Some(&run));
+        assert!(!out.status.success());
+        let message = stderr(&out);
+        assert!(message.contains(says), "{all:?}: {message}");
+        assert!(!run.exists());
+    }
+}

@@ -62,8 +62,11 @@ impl Algorithm {
 pub enum Setting {
     /// `--episodes`: training episodes in all.
     Episodes(u64),
-    /// `--link`: where the car drives.
-    Link(LinkSpec),
+    /// `--link`, given once or more: where the car drives (the first) and the pool of
+    /// servers NEAT races across (all).
+    Links(Vec<LinkSpec>),
+    /// `--torcs-command` (and `--torcs-relaunch-every`): how each server is started.
+    Torcs(crate::server_pool::TorcsCommand),
     /// `--task`: the racing task's preset (its environment with it).
     Task(TaskPreset),
     /// `--track`: the training track ([`crate::track_source`]).
@@ -100,8 +103,9 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
     fn apply(&mut self, setting: &Setting) -> Result<()> {
         match setting {
             Setting::Episodes(episodes) => self.set_episodes(*episodes),
-            Setting::Link(link) => {
-                self.experiment_mut().link = link.clone();
+            Setting::Links(links) => self.experiment_mut().set_links(links),
+            Setting::Torcs(torcs) => {
+                self.experiment_mut().torcs = Some(torcs.clone());
                 Ok(())
             }
             // The run's own task is no change: its environment, which may have been

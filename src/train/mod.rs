@@ -20,7 +20,7 @@ pub mod neat;
 use std::time::Instant;
 
 use anyhow::Context;
-use scr_env::{EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink, UdpConfig, UdpLink};
+use scr_env::{EndReason, EnvConfig, EpisodeStats, Link, RacingEnv, SimLink};
 use scr_sim::world::SimConfig;
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +28,7 @@ use crate::atomic::write_atomic;
 use crate::episode_log::EpisodeRecord;
 use crate::link::LinkSpec;
 use crate::run_dir::{RunDir, RunDirError, files};
+use crate::server_pool::{ServerPool, TorcsCommand, udp_link};
 use crate::task::TaskPreset;
 
 /// What every experiment shares: where it trains, how long, and the task.
@@ -48,6 +49,13 @@ pub struct Experiment {
     /// Where the car drives: the embedded simulator, or an SCR server over UDP.
     #[serde(default)]
     pub link: LinkSpec,
+    /// More SCR servers beside `link`, for NEAT to race genomes on in parallel
+    /// ([`crate::server_pool`]); every other learner uses `link` alone.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pool: Vec<LinkSpec>,
+    /// Starts (and restarts) the process behind each SCR server (`--torcs-command`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torcs: Option<TorcsCommand>,
     /// The named task the environment and starts come from ([`TaskPreset`]); runs
     /// written before presets existed are the thesis's text.
     #[serde(default)]
@@ -76,6 +84,8 @@ impl Experiment {
             episodes: 2500,
             seed,
             link: LinkSpec::Embedded,
+            pool: Vec::new(),
+            torcs: None,
             task,
             env: task.env(),
         }
@@ -99,25 +109,48 @@ impl Experiment {
                     self.task.starts(),
                 ))
             }
-            LinkSpec::Udp(host_port) => Box::new(UdpLink::connect(udp_config(host_port)?)?),
+            LinkSpec::Udp(host_port) => Box::new(udp_link(host_port, self.torcs.as_ref())?),
         };
         Ok(RacingEnv::new(link, self.env.clone())?)
+    }
+
+    /// `link` and then the servers of `pool`.
+    pub fn links(&self) -> Vec<LinkSpec> {
+        std::iter::once(self.link.clone())
+            .chain(self.pool.iter().cloned())
+            .collect()
+    }
+
+    /// Sets the servers from `--link`, given once or more: the first is `link`, the
+    /// others its `pool` (none given: the embedded simulator). Each server may be named
+    /// once, and the embedded simulator does not mix with servers.
+    pub fn set_links(&mut self, links: &[LinkSpec]) -> anyhow::Result<()> {
+        if links.len() > 1 && links.contains(&LinkSpec::Embedded) {
+            anyhow::bail!("--link embedded cannot be mixed with SCR servers (udp://HOST:PORT)");
+        }
+        for (k, link) in links.iter().enumerate() {
+            if links[..k].contains(link) {
+                anyhow::bail!("--link {link} is given twice: a server has one car, so one client");
+            }
+        }
+        self.link = links.first().cloned().unwrap_or(LinkSpec::Embedded);
+        self.pool = links.iter().skip(1).cloned().collect();
+        Ok(())
+    }
+
+    /// One persistent client per server of the run, or `None` on the embedded simulator.
+    pub fn server_pool(&self) -> anyhow::Result<Option<ServerPool>> {
+        if self.parallel() {
+            Ok(None)
+        } else {
+            ServerPool::connect(&self.links(), &self.env, self.torcs.as_ref()).map(Some)
+        }
     }
 
     /// Whether episodes may run at once, each on its own simulator (a server has one car).
     pub fn parallel(&self) -> bool {
         self.link == LinkSpec::Embedded
     }
-}
-
-/// The client settings for the server at `host_port`: scr-env's defaults, but the
-/// identification is repeated every 500 ms rather than 5 ms, since a repeat that arrives
-/// after the server answered is read as the race's first action.
-pub fn udp_config(host_port: &str) -> Result<UdpConfig, scr_env::EnvError> {
-    Ok(UdpConfig {
-        identify_retry: std::time::Duration::from_millis(500),
-        ..UdpConfig::resolve(host_port)?
-    })
 }
 
 /// A stage of a run: its rows' phase and its two files.
@@ -270,5 +303,27 @@ pub fn record(
             .end_reason
             .map_or_else(|| "unknown".to_owned(), |r: EndReason| r.to_string()),
         wall_clock_s: offset_s + started.elapsed().as_secs_f64(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn udp(port: u16) -> LinkSpec {
+        LinkSpec::Udp(format!("127.0.0.1:{port}"))
+    }
+
+    #[test]
+    fn links_set_the_first_server_and_the_pool() {
+        let mut exp = Experiment::thesis(1);
+        exp.set_links(&[udp(3001), udp(3002)]).unwrap();
+        assert_eq!(exp.links(), [udp(3001), udp(3002)]);
+        let err = exp.set_links(&[LinkSpec::Embedded, udp(3002)]).unwrap_err();
+        assert!(err.to_string().contains("mixed"), "{err}");
+        let err = exp.set_links(&[udp(3002), udp(3002)]).unwrap_err();
+        assert!(err.to_string().contains("twice"), "{err}");
+        exp.set_links(&[]).unwrap();
+        assert_eq!(exp.links(), vec![LinkSpec::Embedded]);
     }
 }

@@ -96,6 +96,8 @@ pub fn train(
     let started = Instant::now();
     let mut best: Option<Genome> = population.best_genome().cloned();
     let track = crate::track_source::load(&exp.experiment.track)?;
+    // Over UDP: one client per server for the whole run, the genomes across the pool.
+    let pool = exp.experiment.server_pool()?;
     while unfinished_stage(&population, generations) {
         let base = progress.episodes_done;
         let mut finished: Vec<(u64, scr_env::EpisodeStats)> = Vec::new();
@@ -106,11 +108,16 @@ pub fn train(
                 let race_one = |(i, (_, genome)): (usize, &(u64, Genome))| {
                     race(exp, genome, config, base + i as u64)
                 };
-                // A server has one car: over UDP the genomes race one after another.
-                let results: Vec<Result<scr_env::EpisodeStats>> = if exp.experiment.parallel() {
-                    genomes.par_iter().enumerate().map(race_one).collect()
-                } else {
-                    genomes.iter().enumerate().map(race_one).collect()
+                // A server has one car: over UDP each server races one genome at a time.
+                let results: Vec<Result<scr_env::EpisodeStats>> = match &pool {
+                    None => genomes.par_iter().enumerate().map(race_one).collect(),
+                    Some(pool) => {
+                        let genomes = &*genomes;
+                        pool.run(genomes.len(), |i, env| {
+                            let seed = episode_seed(exp.experiment.seed, base + i as u64);
+                            race_on(env, &genomes[i].1, config, seed)
+                        })
+                    }
                 };
                 for (i, ((_, genome), result)) in genomes.iter_mut().zip(results).enumerate() {
                     match result {
@@ -224,8 +231,23 @@ fn race(
     k: u64,
 ) -> Result<scr_env::EpisodeStats> {
     let mut env = exp.experiment.make_env()?;
+    race_on(
+        &mut env,
+        genome,
+        config,
+        episode_seed(exp.experiment.seed, k),
+    )
+}
+
+/// One episode of `genome` on `env`, started with `seed`.
+fn race_on<L: scr_env::Link>(
+    env: &mut scr_env::RacingEnv<L>,
+    genome: &Genome,
+    config: &Config,
+    seed: u64,
+) -> Result<scr_env::EpisodeStats> {
     let mut policy = NetworkPolicy::new(genome, config)?;
-    let mut obs = env.reset(episode_seed(exp.experiment.seed, k))?;
+    let mut obs = env.reset(seed)?;
     loop {
         let step = env.step(policy.act(&obs))?;
         if let Some(stats) = step.info.episode {
