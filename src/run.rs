@@ -71,6 +71,11 @@ pub struct RunArgs {
     /// several [default: e-track-2, e-track-5, alpine-1, forza, the thesis's].
     #[arg(long = "eval-track", value_name = "TRACK")]
     pub eval_tracks: Vec<String>,
+    /// Start the episodes away from the grid under way, at a random share of the
+    /// reference bot's speed there, instead of at rest (laps only; beyond the thesis,
+    /// docs/tasks.md).
+    #[arg(long)]
+    pub rolling_starts: bool,
     /// Steps an episode may last at most [default: the task's, 8000 for laps, 1000 for
     /// thesis-text].
     #[arg(long, value_name = "STEPS")]
@@ -172,6 +177,9 @@ impl RunArgs {
                 flags.join(" "),
                 Setting::EvalTracks(self.eval_tracks.clone()),
             ));
+        }
+        if self.rolling_starts {
+            given.push(("--rolling-starts".to_owned(), Setting::RollingStarts));
         }
         if let Some(steps) = self.max_steps {
             given.push((format!("--max-steps {steps}"), Setting::MaxSteps(steps)));
@@ -612,6 +620,35 @@ mod tests {
         let thesis = ddpg_burn::DdpgConfig::thesis();
         assert_eq!(exp.ddpg.gamma, thesis.gamma);
         assert_eq!(exp.ddpg.hidden, thesis.hidden);
+    }
+
+    #[test]
+    fn rolling_starts_are_recorded_for_laps_and_refused_for_thesis_text() {
+        let tmp = tempfile::tempdir().unwrap();
+        let args = RunArgs {
+            rolling_starts: true,
+            ..RunArgs::default()
+        };
+        let exp: NeatExperiment = args.experiment(&tmp.path().join("run")).unwrap();
+        assert!(exp.experiment.rolling_starts);
+        let stored = toml::to_string(&exp).unwrap();
+        assert!(stored.contains("rolling_starts = true"), "{stored}");
+        let plain: NeatExperiment = RunArgs::default()
+            .experiment(&tmp.path().join("run"))
+            .unwrap();
+        assert!(!toml::to_string(&plain).unwrap().contains("rolling_starts"));
+        let err = RunArgs {
+            task: Some(TaskPreset::ThesisText),
+            ..args
+        }
+        .experiment::<NeatExperiment>(&tmp.path().join("run"))
+        .map(drop)
+        .expect_err("refused");
+        let err = format!("{err:#}");
+        assert!(
+            err.contains("--rolling-starts") && err.contains("--task laps"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -56,9 +56,18 @@ impl TaskPreset {
 
     /// Where episodes on the embedded simulator start.
     pub fn starts(self) -> Starts {
+        self.starts_rolling(false)
+    }
+
+    /// The preset's starts, the non-grid ones under way if `rolling` (`--rolling-starts`,
+    /// `laps` only: `thesis-text` starts at rest by its definition).
+    pub fn starts_rolling(self, rolling: bool) -> Starts {
         match self {
             TaskPreset::ThesisText => Starts::Random,
-            TaskPreset::Laps => Starts::Mixed { grid_every: 4 },
+            TaskPreset::Laps => Starts::Mixed {
+                grid_every: 4,
+                at_speed: rolling,
+            },
         }
     }
 

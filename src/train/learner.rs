@@ -73,6 +73,8 @@ pub enum Setting {
     Track(String),
     /// `--eval-track`, repeated: the tracks of the evaluation laps.
     EvalTracks(Vec<String>),
+    /// `--rolling-starts`: the non-grid starts under way (`laps` only).
+    RollingStarts,
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--neat-config`: the NEAT config's INI text (checked to parse).
@@ -126,6 +128,17 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                     crate::track_source::load(track)?;
                 }
                 self.experiment_mut().eval_tracks = tracks.clone();
+                Ok(())
+            }
+            Setting::RollingStarts => {
+                let task = self.experiment().task;
+                if task.starts() == task.starts_rolling(true) {
+                    bail!(
+                        "the task {} starts at rest by its definition; rolling starts need --task laps",
+                        task.name()
+                    );
+                }
+                self.experiment_mut().rolling_starts = true;
                 Ok(())
             }
             Setting::MaxSteps(0) => bail!("an episode needs at least 1 step"),

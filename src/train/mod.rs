@@ -60,6 +60,11 @@ pub struct Experiment {
     /// written before presets existed are the thesis's text.
     #[serde(default)]
     pub task: TaskPreset,
+    /// Whether the task's starts away from the grid are under way (`--rolling-starts`,
+    /// beyond the thesis; docs/tasks.md): a random share of the reference bot's speed
+    /// there, so that training meets every bend at a lap's speeds.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub rolling_starts: bool,
     /// The task: observation, reward, termination (thesis §3.6–3.8, §4.2).
     pub env: EnvConfig,
 }
@@ -87,6 +92,7 @@ impl Experiment {
             pool: Vec::new(),
             torcs: None,
             task,
+            rolling_starts: false,
             env: task.env(),
         }
     }
@@ -106,7 +112,7 @@ impl Experiment {
                 Box::new(SimLink::new(
                     track,
                     SimConfig::default(),
-                    self.task.starts(),
+                    self.task.starts_rolling(self.rolling_starts),
                 ))
             }
             LinkSpec::Udp(host_port) => Box::new(udp_link(host_port, self.torcs.as_ref())?),
