@@ -38,17 +38,17 @@ pub fn write_drawing(path: &Path, dot: &str) -> Result<Vec<std::path::PathBuf>> 
     Ok(pictures)
 }
 
-/// Whether Graphviz's `dot` can be run here.
-pub fn graphviz_installed() -> bool {
-    Command::new("dot")
-        .arg("-V")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Whether Graphviz's `dot` can be run here.
+    fn graphviz_installed() -> bool {
+        Command::new("dot")
+            .arg("-V")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    }
 
     #[test]
     fn writes_the_dot_file_and_pictures_exactly_when_graphviz_runs() {
