@@ -1,5 +1,7 @@
-//! `erl-racing drive`: the reference bot races laps on the embedded simulator.
+//! `erl-racing drive`: the reference bot races laps on the embedded simulator, or on any
+//! SCR server.
 
+use scr_env::{EnvError, Link, Tick};
 use scr_proto::SensorFrame;
 use scr_sim::bot::Bot;
 use scr_sim::track::Track;
@@ -54,6 +56,50 @@ pub fn bot_race(track: &Track, laps: u32) -> RaceReport {
         off_track_s: sim.time_off_track(),
         stopped,
     }
+}
+
+/// Races the built-in bot for `laps` laps from the start of whatever `link` drives on (a
+/// real TORCS with scr_server, or `erl-racing serve`); `track` must be the server's
+/// track, whose line and speeds the bot follows. Lap times come from the server's
+/// `lastLapTime`, time off the asphalt from `trackPos` per 20-ms tick; the server's
+/// frames carry no wall contacts, so none are counted. The race is closed at the end
+/// (`meta 1`), leaving the server to the next client.
+pub fn bot_race_on<L: Link>(mut link: L, track: &Track, laps: u32) -> Result<RaceReport, EnvError> {
+    let mut bot = Bot::new(track);
+    let mut frame = SensorFrame::default();
+    link.set_angles(scr_proto::CLIENT_DEFAULT_ANGLES);
+    link.reset(0, &mut frame)?;
+    let limit = GIVE_UP_PER_LAP_S * f64::from(laps);
+    let (mut lap_times, mut off_track_s, mut elapsed) = (Vec::new(), 0.0, 0.0);
+    let mut last = frame.last_lap_time;
+    let mut stopped = None;
+    while lap_times.len() < laps as usize {
+        if elapsed >= limit {
+            stopped = Some(format!("gave up after {limit:.0} seconds"));
+            break;
+        }
+        if link.step(&bot.drive(&frame), &mut frame)? == Tick::RaceOver {
+            stopped = Some("the server ended the race".to_owned());
+            break;
+        }
+        elapsed += 0.02;
+        if frame.track_pos.abs() > 1.0 {
+            off_track_s += 0.02;
+        }
+        if frame.last_lap_time != last && frame.last_lap_time > 0.0 {
+            lap_times.push(frame.last_lap_time);
+        }
+        last = frame.last_lap_time;
+    }
+    link.close()?;
+    Ok(RaceReport {
+        track: track.name().to_owned(),
+        lap_times,
+        wall_contacts: 0,
+        damage: frame.damage,
+        off_track_s,
+        stopped,
+    })
 }
 
 #[cfg(test)]

@@ -131,6 +131,11 @@ enum Command {
         /// Laps per race, from the grid.
         #[arg(long, default_value_t = 2)]
         laps: u32,
+        /// Race on this SCR server (`udp://HOST:PORT`: real TORCS with scr_server, or
+        /// `erl-racing serve`) instead of the embedded simulator; name the server's
+        /// track with one --track [default: embedded].
+        #[arg(long, default_value = "embedded")]
+        link: LinkSpec,
     },
     /// Run an SCR-compatible UDP server that any SCR client can race on. Each port
     /// listens only to the client that identified; a silent client loses its race to
@@ -221,7 +226,8 @@ fn run(cli: Cli) -> Result<()> {
             bot: _,
             tracks,
             laps,
-        } => drive(tracks, laps),
+            link,
+        } => drive(tracks, laps, &link),
         Command::Serve {
             bind,
             silence_s,
@@ -326,9 +332,14 @@ fn plot(runs: &[PathBuf], out: &Path, title: &str) -> Result<()> {
 }
 
 /// The bot's races as the lap-time table (its best lap per track); every lap on stderr.
-fn drive(names: Vec<String>, laps: u32) -> Result<()> {
+fn drive(names: Vec<String>, laps: u32, link: &LinkSpec) -> Result<()> {
     if laps == 0 {
         bail!("--laps must be at least 1");
+    }
+    if let LinkSpec::Udp(_) = link
+        && names.len() != 1
+    {
+        bail!("--link {link}: name the server's track with one --track (the bot follows its line)");
     }
     let names = if names.is_empty() {
         Track::builtin_names()
@@ -345,7 +356,14 @@ fn drive(names: Vec<String>, laps: u32) -> Result<()> {
         .collect::<Result<Vec<_>>>()?;
     let mut rows = Vec::new();
     for track in &tracks {
-        let report = bot_race(track, laps);
+        let report = match link {
+            LinkSpec::Embedded => bot_race(track, laps),
+            LinkSpec::Udp(host_port) => {
+                let udp = scr_env::UdpLink::connect(erl_racing::link::udp_config(host_port)?)?;
+                erl_racing::drive::bot_race_on(udp, track, laps)
+                    .with_context(|| format!("the bot's race on {link}"))?
+            }
+        };
         let times: Vec<String> = report
             .lap_times
             .iter()

@@ -184,3 +184,30 @@ fn the_cli_launches_its_server_with_torcs_command_and_relaunches_it() {
     // The run is over, so is its server: the port is free again.
     assert!(std::net::UdpSocket::bind(("127.0.0.1", port)).is_ok());
 }
+
+#[test]
+fn the_bot_drives_on_an_scr_server_as_on_the_embedded_simulator() {
+    let (links, stop, serving) = serve(1);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_erl-racing"))
+        .args(["drive", "--bot", "--track", "e-track-5", "--laps", "1"])
+        .args(["--link", &links[0].to_string()])
+        .output()
+        .unwrap();
+    stop.shutdown();
+    let reports = serving.join().unwrap().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    // Lockstep ticks from the grid through the SCR text format: the same lap as the
+    // bot driving the embedded simulator through that format.
+    let track = Track::builtin("e-track-5").unwrap();
+    let config = scr_sim::world::SimConfig::default();
+    let link = scr_env::SimLink::new(track.clone(), config, scr_env::Starts::Configured);
+    let embedded = erl_racing::drive::bot_race_on(link, &track, 1).unwrap();
+    let lap = erl_racing::laptimes::format_lap_time(embedded.lap_times[0]);
+    assert!(table.contains(&lap), "{lap} not in\n{table}");
+    assert_eq!(reports[0].counts.races, 1, "{:?}", reports[0].counts);
+}
