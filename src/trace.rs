@@ -530,25 +530,7 @@ where
         .filter_map(|d| d.last())
         .fold(length, |a, &b| a.max(b));
     let (legend, rest) = area.split_vertically(44);
-    let mut x = 20;
-    for (i, trace) in traces.iter().enumerate() {
-        let (color, width) = style_of(i);
-        legend.draw(&PathElement::new(
-            vec![(x, 24), (x + 36, 24)],
-            color.stroke_width(width),
-        ))?;
-        let text = describe(trace);
-        legend.draw_text(&text, &font(16), (x + 44, 15))?;
-        x += 60 + legend.estimate_text_size(&text, &font(16))?.0 as i32;
-    }
-    legend.draw(&Rectangle::new([(x, 16), (x + 24, 32)], LEFT_TURN.filled()))?;
-    legend.draw_text("left turn", &font(16), (x + 30, 15))?;
-    x += 120;
-    legend.draw(&Rectangle::new(
-        [(x, 16), (x + 24, 32)],
-        RIGHT_TURN.filled(),
-    ))?;
-    legend.draw_text("right turn", &font(16), (x + 30, 15))?;
+    draw_chart_legend(&legend, traces)?;
 
     let heights = rest.dim_in_pixel().1;
     let (across, rest) = rest.split_vertically(heights * 36 / 100);
@@ -660,6 +642,36 @@ where
             }
         }
     }
+    Ok(())
+}
+
+/// The charts' legend: each driver's line and the turns' shading.
+fn draw_chart_legend<DB: DrawingBackend>(
+    legend: &DrawingArea<DB, Shift>,
+    traces: &[LapTrace],
+) -> Drawn
+where
+    DB::ErrorType: 'static,
+{
+    let mut x = 20;
+    for (i, trace) in traces.iter().enumerate() {
+        let (color, width) = style_of(i);
+        legend.draw(&PathElement::new(
+            vec![(x, 24), (x + 36, 24)],
+            color.stroke_width(width),
+        ))?;
+        let text = describe(trace);
+        legend.draw_text(&text, &font(16), (x + 44, 15))?;
+        x += 60 + legend.estimate_text_size(&text, &font(16))?.0 as i32;
+    }
+    legend.draw(&Rectangle::new([(x, 16), (x + 24, 32)], LEFT_TURN.filled()))?;
+    legend.draw_text("left turn", &font(16), (x + 30, 15))?;
+    x += 120;
+    legend.draw(&Rectangle::new(
+        [(x, 16), (x + 24, 32)],
+        RIGHT_TURN.filled(),
+    ))?;
+    legend.draw_text("right turn", &font(16), (x + 30, 15))?;
     Ok(())
 }
 
