@@ -16,6 +16,47 @@ impl<F: FnMut(&[f32]) -> [f32; 2]> Policy for F {
     }
 }
 
+/// `policy` deciding every `every` calls and holding its action in between: how an agent
+/// trained with `--action-repeat` drives a lap that is stepped tick by tick.
+pub struct Held<'a> {
+    policy: &'a mut dyn Policy,
+    every: u32,
+    left: u32,
+    action: [f32; 2],
+}
+
+impl std::fmt::Debug for Held<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Held")
+            .field("every", &self.every)
+            .field("left", &self.left)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'a> Held<'a> {
+    /// `policy`, deciding at its first call and every `every` calls after (`0` as `1`).
+    pub fn new(policy: &'a mut dyn Policy, every: u32) -> Self {
+        Self {
+            policy,
+            every: every.max(1),
+            left: 0,
+            action: [0.0; 2],
+        }
+    }
+}
+
+impl Policy for Held<'_> {
+    fn act(&mut self, obs: &[f32]) -> [f32; 2] {
+        if self.left == 0 {
+            self.action = self.policy.act(obs);
+            self.left = self.every;
+        }
+        self.left -= 1;
+        self.action
+    }
+}
+
 /// A NEAT genome's feed-forward network as a policy (f64 inside, as neat-python).
 #[derive(Debug)]
 pub struct NetworkPolicy {
@@ -63,5 +104,35 @@ impl<F: FrozenActor> Policy for FrozenPolicy<F> {
         let mut action = [0.0_f32; 2];
         self.0.act(obs, &mut action);
         action
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_held_policy_decides_every_nth_call_and_repeats_in_between() {
+        let mut calls = Vec::new();
+        let mut counting = |obs: &[f32]| {
+            calls.push(obs[0]);
+            [obs[0], -obs[0]]
+        };
+        let actions: Vec<[f32; 2]> = {
+            let mut held = Held::new(&mut counting, 3);
+            (0..7).map(|i| held.act(&[i as f32])).collect()
+        };
+        assert_eq!(
+            actions.iter().map(|a| a[0]).collect::<Vec<_>>(),
+            [0.0, 0.0, 0.0, 3.0, 3.0, 3.0, 6.0]
+        );
+        assert_eq!(calls, [0.0, 3.0, 6.0]);
+        let mut every = |obs: &[f32]| [obs[0], 0.0];
+        let mut once = Held::new(&mut every, 0);
+        assert_eq!(
+            [once.act(&[1.0])[0], once.act(&[2.0])[0]],
+            [1.0, 2.0],
+            "0 acts as 1"
+        );
     }
 }

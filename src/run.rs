@@ -13,6 +13,7 @@ use crate::evaluate::{THESIS_TRACKS, bot_lap, evaluation_lap, lap_on};
 use crate::laptimes::{self, LapResult};
 use crate::link::LinkSpec;
 use crate::plot::{Curve, learning_curves};
+use crate::policy::Held;
 use crate::progress::TrainingProgress;
 use crate::run_dir::{RunDir, files};
 use crate::saved_agent::{Pick, SavedAgent, driver, run_label};
@@ -76,6 +77,11 @@ pub struct RunArgs {
     /// docs/tasks.md).
     #[arg(long)]
     pub rolling_starts: bool,
+    /// Hold each action for this many 20-ms ticks, for every learner and for the
+    /// agent's laps (beyond the thesis, which decides every tick; docs/tasks.md)
+    /// [default: 1].
+    #[arg(long, value_name = "TICKS")]
+    pub action_repeat: Option<u32>,
     /// Steps an episode may last at most [default: the task's, 8000 for laps, 1000 for
     /// thesis-text].
     #[arg(long, value_name = "STEPS")]
@@ -176,6 +182,12 @@ impl RunArgs {
             given.push((
                 flags.join(" "),
                 Setting::EvalTracks(self.eval_tracks.clone()),
+            ));
+        }
+        if let Some(ticks) = self.action_repeat {
+            given.push((
+                format!("--action-repeat {ticks}"),
+                Setting::ActionRepeat(ticks),
             ));
         }
         if self.rolling_starts {
@@ -353,6 +365,7 @@ pub fn evaluate_run(
     track: &str,
 ) -> Result<Vec<LapResult>> {
     let agent = SavedAgent::open_pick(run, pick)?;
+    let repeat = crate::saved_agent::action_repeat(run)?;
     let label = agent.label();
     let driver = driver(run, pick)?;
     let laps: Vec<LapResult> = match link {
@@ -361,12 +374,15 @@ pub fn evaluate_run(
             .iter()
             .map(|spec| {
                 let track = crate::track_source::load(spec)?;
-                Ok(evaluation_lap(label, &track, agent.policy()?.as_mut())?)
+                let mut policy = agent.policy()?;
+                let mut held = Held::new(policy.as_mut(), repeat);
+                Ok(evaluation_lap(label, &track, &mut held)?)
             })
             .collect::<Result<_>>()?,
         LinkSpec::Udp(host_port) => {
             let udp = UdpLink::connect(crate::link::udp_config(host_port)?)?;
-            let lap = lap_on(label, track, udp, agent.policy()?.as_mut())
+            let mut policy = agent.policy()?;
+            let lap = lap_on(label, track, udp, &mut Held::new(policy.as_mut(), repeat))
                 .with_context(|| format!("evaluation lap against {link}"))?;
             vec![lap]
         }
@@ -623,7 +639,7 @@ mod tests {
     }
 
     #[test]
-    fn rolling_starts_are_recorded_for_laps_and_refused_for_thesis_text() {
+    fn rolling_starts_and_action_repeat_are_recorded_and_checked() {
         let tmp = tempfile::tempdir().unwrap();
         let args = RunArgs {
             rolling_starts: true,
@@ -631,6 +647,24 @@ mod tests {
         };
         let exp: NeatExperiment = args.experiment(&tmp.path().join("run")).unwrap();
         assert!(exp.experiment.rolling_starts);
+        let held: NeatExperiment = RunArgs {
+            action_repeat: Some(5),
+            ..RunArgs::default()
+        }
+        .experiment(&tmp.path().join("run"))
+        .unwrap();
+        assert_eq!(held.experiment.env.action_repeat, 5);
+        assert!(
+            toml::to_string(&held)
+                .unwrap()
+                .contains("action_repeat = 5")
+        );
+        let zero = RunArgs {
+            action_repeat: Some(0),
+            ..RunArgs::default()
+        };
+        let err = zero.experiment::<NeatExperiment>(&tmp.path().join("run"));
+        assert!(format!("{:#}", err.expect_err("refused")).contains("--action-repeat 0"));
         let stored = toml::to_string(&exp).unwrap();
         assert!(stored.contains("rolling_starts = true"), "{stored}");
         let plain: NeatExperiment = RunArgs::default()

@@ -168,6 +168,27 @@ impl SavedAgent {
     }
 }
 
+/// The ticks each action of the run in `dir` is held for (`--action-repeat`, stored as
+/// `[experiment.env] action_repeat`; 1 for runs without it): its agent drives laps so.
+pub fn action_repeat(dir: &Path) -> Result<u32> {
+    let (_, stored): (_, toml::Value) = RunDir::read(dir)?;
+    let ticks = stored
+        .get("experiment")
+        .and_then(|e| e.get("env"))
+        .and_then(|e| e.get("action_repeat"))
+        .and_then(toml::Value::as_integer)
+        .unwrap_or(1);
+    u32::try_from(ticks)
+        .ok()
+        .filter(|&t| t >= 1)
+        .with_context(|| {
+            format!(
+                "{}: action_repeat = {ticks} is not a number of ticks ≥ 1",
+                dir.join(files::CONFIG).display()
+            )
+        })
+}
+
 /// The table label of the run in `dir`, from its manifest.
 pub fn run_label(dir: &Path) -> Result<String> {
     let (manifest, _): (_, toml::Value) = RunDir::read(dir)?;

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::atomic::write_atomic;
 use crate::evaluate::evaluation_lap;
 use crate::laptimes::{LapResult, dnf_spelling, round_cs, round_ms};
-use crate::policy::Policy;
+use crate::policy::{Held, Policy};
 use crate::run_dir::RunDir;
 
 // Every selection lap: episode, lap time (empty when not finished), wall contacts, time
@@ -97,18 +97,19 @@ pub fn finished_laps(dir: &Path) -> Result<Vec<(u64, f64)>> {
         .collect())
 }
 
-/// Drives `policy` for one lap from the grid of `track`, logs the lap as done after
-/// `episode` training episodes, and returns whether it is the fastest finished lap of the
-/// run so far. Then `save_agent` saves the agent that drove it, before the lap is recorded
-/// as the best: `best.toml` never names a lap whose agent is not on disk.
+/// Drives `policy` for one lap from the grid of `track`, each action held for
+/// `action_repeat` ticks as in training, logs the lap as done after `episode` training
+/// episodes, and returns whether it is the fastest finished lap of the run so far. Then
+/// `save_agent` saves the agent that drove it, before the lap is recorded as the best:
+/// `best.toml` never names a lap whose agent is not on disk.
 pub fn selection_lap(
     dir: &RunDir,
     track: &Track,
     episode: u64,
-    policy: &mut dyn Policy,
+    (policy, action_repeat): (&mut dyn Policy, u32),
     save_agent: impl FnOnce() -> Result<()>,
 ) -> Result<bool> {
-    let lap = evaluation_lap("selection", track, policy)?;
+    let lap = evaluation_lap("selection", track, &mut Held::new(policy, action_repeat))?;
     crate::fault::before_foreign_write();
     append(dir, episode, &lap)?;
     let Some(lap_time_s) = lap.lap_time_s else {
@@ -178,19 +179,19 @@ mod tests {
         let track = Track::builtin("e-track-5").unwrap();
         assert_eq!(best_lap(dir.path()).unwrap(), None);
 
-        assert!(selection_lap(&dir, &track, 50, &mut driver(0.6), || Ok(())).unwrap());
+        assert!(selection_lap(&dir, &track, 50, (&mut driver(0.6), 1), || Ok(())).unwrap());
         let first = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(first.episode, 50);
         // Parked: no lap, never the best.
         let mut parked = |_: &[f32]| [0.0_f32, -1.0];
-        assert!(!selection_lap(&dir, &track, 100, &mut parked, || Ok(())).unwrap());
+        assert!(!selection_lap(&dir, &track, 100, (&mut parked, 1), || Ok(())).unwrap());
         // Faster: the new best.
-        assert!(selection_lap(&dir, &track, 150, &mut driver(1.0), || Ok(())).unwrap());
+        assert!(selection_lap(&dir, &track, 150, (&mut driver(1.0), 1), || Ok(())).unwrap());
         let best = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(best.episode, 150);
         assert!(best.lap_time_s < first.lap_time_s, "{best:?} vs {first:?}");
         // Slower again: the best stays.
-        assert!(!selection_lap(&dir, &track, 200, &mut driver(0.6), || Ok(())).unwrap());
+        assert!(!selection_lap(&dir, &track, 200, (&mut driver(0.6), 1), || Ok(())).unwrap());
         assert_eq!(best_lap(dir.path()).unwrap(), Some(best));
 
         let finished = finished_laps(dir.path()).unwrap();

@@ -99,7 +99,8 @@ pub fn train(
         on_episode,
         |agent, episode| {
             let mut policy = FrozenPolicy(MlpActor::freeze(agent.actor()));
-            selection_lap(dir, &track, episode, &mut policy, || {
+            let repeat = exp.experiment.env.action_repeat;
+            selection_lap(dir, &track, episode, (&mut policy, repeat), || {
                 crate::fault::before_foreign_write();
                 Ok(agent.save(dir.file(files::BEST_DDPG), false)?)
             })?;

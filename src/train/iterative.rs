@@ -329,7 +329,8 @@ pub fn train(
             .context("cannot convert the round's trained genome")?;
         let mut policy = FrozenPolicy(actor.to_frozen());
         let episodes = erl.episodes_done() as u64;
-        selection_lap(dir, &track, episodes, &mut policy, || {
+        let repeat = exp.experiment.env.action_repeat;
+        selection_lap(dir, &track, episodes, (&mut policy, repeat), || {
             Ok(genome_file::write(
                 &dir.file(files::BEST_TRAINED_GENOME),
                 &outcome.trained,

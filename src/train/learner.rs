@@ -75,6 +75,8 @@ pub enum Setting {
     EvalTracks(Vec<String>),
     /// `--rolling-starts`: the non-grid starts under way (`laps` only).
     RollingStarts,
+    /// `--action-repeat`: ticks each action is held for.
+    ActionRepeat(u32),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--neat-config`: the NEAT config's INI text (checked to parse).
@@ -139,6 +141,11 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                     );
                 }
                 self.experiment_mut().rolling_starts = true;
+                Ok(())
+            }
+            Setting::ActionRepeat(0) => bail!("an action is held for at least 1 tick"),
+            Setting::ActionRepeat(ticks) => {
+                self.experiment_mut().env.action_repeat = *ticks;
                 Ok(())
             }
             Setting::MaxSteps(0) => bail!("an episode needs at least 1 step"),

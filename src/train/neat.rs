@@ -166,12 +166,19 @@ pub fn train(
             && let Some(genome) = &generation_best
         {
             let mut policy = NetworkPolicy::new(genome, &config)?;
-            selection_lap(dir, &track, progress.episodes_done, &mut policy, || {
-                genome_file::write(&dir.file(files::BEST_LAP_GENOME), genome)?;
-                let dot = neat_core::dot::to_dot(genome, &config.genome, &Default::default());
-                write_drawing(&dir.file(files::BEST_LAP_GENOME_DOT), &dot)?;
-                Ok(())
-            })?;
+            let repeat = exp.experiment.env.action_repeat;
+            selection_lap(
+                dir,
+                &track,
+                progress.episodes_done,
+                (&mut policy, repeat),
+                || {
+                    genome_file::write(&dir.file(files::BEST_LAP_GENOME), genome)?;
+                    let dot = neat_core::dot::to_dot(genome, &config.genome, &Default::default());
+                    write_drawing(&dir.file(files::BEST_LAP_GENOME_DOT), &dot)?;
+                    Ok(())
+                },
+            )?;
         }
         sync_logs(dir)?;
         crate::fault::before_foreign_write();

@@ -13,7 +13,7 @@ use crate::stats::{EpisodeStats, StepRecord};
 use crate::termination::{EndReason, Termination, TerminationCheck};
 
 /// Everything that defines the task; [`EnvConfig::thesis`] is the thesis's setup.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EnvConfig {
     /// Which sensors the policy sees and how they are scaled (§3.6).
@@ -24,6 +24,20 @@ pub struct EnvConfig {
     pub penalty: Penalty,
     /// When an episode ends (§4.2).
     pub termination: Termination,
+    /// Ticks each action is held for (beyond the thesis, which decides every 20-ms
+    /// tick): one [`RacingEnv::step`] runs this many ticks, or fewer if the episode ends,
+    /// and returns their summed reward. Longer decisions stretch both the reach of γ and
+    /// of exploration noise in seconds. Left out of a stored config when it is 1.
+    #[serde(default = "one_tick", skip_serializing_if = "is_one_tick")]
+    pub action_repeat: u32,
+}
+
+fn one_tick() -> u32 {
+    1
+}
+
+fn is_one_tick(ticks: &u32) -> bool {
+    *ticks == 1
 }
 
 impl EnvConfig {
@@ -35,6 +49,7 @@ impl EnvConfig {
             action: ActionMapping::thesis(),
             penalty: Penalty::thesis(),
             termination: Termination::thesis(),
+            action_repeat: 1,
         }
     }
 
@@ -48,12 +63,27 @@ impl EnvConfig {
     }
 }
 
+/// Each part's own default, and one tick per action (what a config that leaves a key
+/// out reads as).
+impl Default for EnvConfig {
+    fn default() -> Self {
+        Self {
+            observation: ObservationConfig::default(),
+            action: ActionMapping::default(),
+            penalty: Penalty::default(),
+            termination: Termination::default(),
+            action_repeat: 1,
+        }
+    }
+}
+
 /// The result of one [`RacingEnv::step`], named as in Gymnasium.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Step {
     /// The observation after the action.
     pub observation: Vec<f32>,
-    /// `(1 − penalty) · v_long` for this step (km/h).
+    /// `(1 − penalty) · v_long` for this step (km/h), summed over its ticks when the
+    /// action is held for several ([`EnvConfig::action_repeat`]).
     pub reward: f64,
     /// The episode reached a terminal state (too slow, backwards, stuck, laps done).
     pub terminated: bool,
@@ -161,6 +191,24 @@ impl<L: Link> RacingEnv<L> {
 
     /// Applies `[steer, throttle_brake]` (each in [−1, 1]) for one tick.
     pub fn step(&mut self, action: [f32; ACTION_SIZE]) -> Result<Step, EnvError> {
+        let mut step = self.tick(action)?;
+        for _ in 1..self.config.action_repeat.max(1) {
+            if step.done() {
+                break;
+            }
+            let mut next = self.tick(action)?;
+            next.reward += step.reward;
+            next.info.damage_delta += step.info.damage_delta;
+            next.info.late_ticks += step.info.late_ticks;
+            step.info.lap_events.append(&mut next.info.lap_events);
+            next.info.lap_events = step.info.lap_events;
+            step = next;
+        }
+        Ok(step)
+    }
+
+    /// One tick of the server with `action`.
+    fn tick(&mut self, action: [f32; ACTION_SIZE]) -> Result<Step, EnvError> {
         match self.phase {
             Phase::NeverReset => return Err(EnvError::NotReset),
             Phase::Ended(reason) => return Err(EnvError::EpisodeOver(reason)),

@@ -224,3 +224,49 @@ fn step_before_reset_is_an_error() {
         Err(scr_env::EnvError::NotReset)
     ));
 }
+
+#[test]
+fn a_held_action_runs_its_ticks_and_sums_their_rewards() {
+    // The same decisions, taken every third tick: once through `action_repeat = 3`, once
+    // by hand on a tick-by-tick environment.
+    let decide = |obs: &[f32]| follow_the_axis(obs);
+    let mut held = grid_env(EnvConfig {
+        action_repeat: 3,
+        ..EnvConfig::thesis()
+    });
+    let mut ticks = grid_env(EnvConfig::thesis());
+    let mut obs = held.reset(0).unwrap();
+    let mut tick_obs = ticks.reset(0).unwrap();
+    for decision in 0..200 {
+        let action = decide(&obs);
+        assert_eq!(action, decide(&tick_obs), "decision {decision}");
+        let step = held.step(action).unwrap();
+        let mut reward = 0.0;
+        let mut last = None;
+        for _ in 0..3 {
+            let tick = ticks.step(action).unwrap();
+            reward += tick.reward;
+            let done = tick.done();
+            last = Some(tick);
+            if done {
+                break;
+            }
+        }
+        let last = last.unwrap();
+        assert_eq!(step.reward, reward, "decision {decision}");
+        assert_eq!(step.observation, last.observation, "decision {decision}");
+        assert_eq!(step.info.frame.cur_lap_time, last.info.frame.cur_lap_time);
+        assert_eq!(
+            held.stats().steps,
+            ticks.stats().steps,
+            "ticks counted alike"
+        );
+        assert_eq!(step.done(), last.done());
+        if step.done() {
+            return;
+        }
+        obs = step.observation;
+        tick_obs = last.observation;
+    }
+    assert_eq!(held.stats().steps, 600, "200 decisions of 3 ticks");
+}
