@@ -3,7 +3,7 @@
 //! lap times, finishing, elimination and restarts.
 
 use std::cell::Cell;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, PoisonError, Weak};
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -112,6 +112,29 @@ const BARRIER_WATCH: f64 = 5.0;
 /// Distance from the line within which laps are checked every physics step, m.
 const LINE_WATCH: f64 = 60.0;
 
+/// The reference bot on `track`'s centre line, whose speed profile rolling starts draw
+/// from, built once per track and shared while the track lives: a harness that starts
+/// a simulation per episode would otherwise build it each time, at many times the cost
+/// of the rest of a simulation's set-up.
+fn centre_line_bot(track: &Arc<Track>) -> Arc<Bot> {
+    static BUILT: Mutex<Vec<(Weak<Track>, Arc<Bot>)>> = Mutex::new(Vec::new());
+    let mut built = BUILT.lock().unwrap_or_else(PoisonError::into_inner);
+    built.retain(|(t, _)| t.strong_count() > 0);
+    if let Some((_, bot)) = built
+        .iter()
+        .find(|(t, _)| std::ptr::eq(t.as_ptr(), Arc::as_ptr(track)))
+    {
+        return Arc::clone(bot);
+    }
+    let centre = BotConfig {
+        line: LineKind::Centre,
+        ..BotConfig::default()
+    };
+    let bot = Arc::new(Bot::with_config(track, centre));
+    built.push((Arc::downgrade(track), Arc::clone(&bot)));
+    bot
+}
+
 /// One car racing alone on one track.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -138,8 +161,8 @@ pub struct Simulation {
     time_off_track: f64,
     /// Distance from the CG to the nearer barrier line at the last tick, m.
     barrier_clearance: f64,
-    /// The centre-line bot whose speed profile rolling starts draw from, built at the
-    /// first rolling start.
+    /// The centre-line bot whose speed profile rolling starts draw from, fetched at the
+    /// first rolling start ([`centre_line_bot`]).
     rolling_speeds: Option<Arc<Bot>>,
     /// The piece the last ground lookup found: the next lookup starts there.
     ground_hint: Cell<usize>,
@@ -245,13 +268,10 @@ impl Simulation {
             Start::Rolling { .. } => {
                 let (dist, pose) = self.random_pose();
                 let share: f64 = self.rng.random_range(0.0..1.0);
-                let profile = self.rolling_speeds.get_or_insert_with(|| {
-                    let centre = BotConfig {
-                        line: LineKind::Centre,
-                        ..BotConfig::default()
-                    };
-                    Arc::new(Bot::with_config(&self.track, centre))
-                });
+                let track = &self.track;
+                let profile = self
+                    .rolling_speeds
+                    .get_or_insert_with(|| centre_line_bot(track));
                 (pose, share * profile.target_speed(dist))
             }
         }
