@@ -33,13 +33,11 @@ impl ServerPool {
         if links.is_empty() {
             bail!("a pool of SCR servers needs at least one --link udp://HOST:PORT");
         }
+        check_links(links)?;
         let mut envs = Vec::with_capacity(links.len());
-        for (k, link) in links.iter().enumerate() {
-            if links[..k].contains(link) {
-                bail!("--link {link} is given twice: a server has one car, so one client");
-            }
+        for link in links {
             let LinkSpec::Udp(host_port) = link else {
-                bail!("--link embedded cannot be mixed with SCR servers (udp://HOST:PORT)");
+                bail!("--link embedded is the simulator in process, not an SCR server");
             };
             let udp = udp_link(host_port, torcs)?;
             envs.push(Mutex::new(RacingEnv::new(udp, config.clone())?));
@@ -96,6 +94,20 @@ impl ServerPool {
             })
             .collect()
     }
+}
+
+/// Checks `--link`s a run may use together: each server once (a server has one car, so
+/// one client), and the embedded simulator only alone.
+pub fn check_links(links: &[LinkSpec]) -> Result<()> {
+    if links.len() > 1 && links.contains(&LinkSpec::Embedded) {
+        bail!("--link embedded cannot be mixed with SCR servers (udp://HOST:PORT)");
+    }
+    for (k, link) in links.iter().enumerate() {
+        if links[..k].contains(link) {
+            bail!("--link {link} is given twice: a server has one car, so one client");
+        }
+    }
+    Ok(())
 }
 
 /// How a run starts the process behind each of its SCR servers (`--torcs-command`):

@@ -28,7 +28,7 @@ use crate::atomic::write_atomic;
 use crate::episode_log::EpisodeRecord;
 use crate::link::LinkSpec;
 use crate::run_dir::{RunDir, RunDirError, files};
-use crate::server_pool::{ServerPool, TorcsCommand, udp_link};
+use crate::server_pool::{ServerPool, TorcsCommand, check_links, udp_link};
 use crate::task::TaskPreset;
 
 /// What every experiment shares: where it trains, how long, and the task.
@@ -128,17 +128,9 @@ impl Experiment {
     }
 
     /// Sets the servers from `--link`, given once or more: the first is `link`, the
-    /// others its `pool` (none given: the embedded simulator). Each server may be named
-    /// once, and the embedded simulator does not mix with servers.
+    /// others its `pool` (none given: the embedded simulator), as [`check_links`] allows.
     pub fn set_links(&mut self, links: &[LinkSpec]) -> anyhow::Result<()> {
-        if links.len() > 1 && links.contains(&LinkSpec::Embedded) {
-            anyhow::bail!("--link embedded cannot be mixed with SCR servers (udp://HOST:PORT)");
-        }
-        for (k, link) in links.iter().enumerate() {
-            if links[..k].contains(link) {
-                anyhow::bail!("--link {link} is given twice: a server has one car, so one client");
-            }
-        }
+        check_links(links)?;
         self.link = links.first().cloned().unwrap_or(LinkSpec::Embedded);
         self.pool = links.iter().skip(1).cloned().collect();
         Ok(())
