@@ -16,7 +16,7 @@ use crate::plot::{Curve, learning_curves};
 use crate::policy::Held;
 use crate::progress::TrainingProgress;
 use crate::run_dir::{RunDir, files};
-use crate::saved_agent::{Pick, SavedAgent, driver, run_label};
+use crate::saved_agent::{Pick, SavedAgent, driver, run_label, stored_experiment};
 use crate::task::TaskPreset;
 use crate::train::ddpg::DdpgExperiment;
 use crate::train::erl::ErlExperiment;
@@ -343,18 +343,6 @@ pub fn train_algorithm(algorithm: Algorithm, args: &RunArgs) -> Result<Trained> 
     }
 }
 
-/// The shared part of the config stored in the run directory `run`.
-fn stored_experiment(run: &Path) -> Result<crate::train::Experiment> {
-    let (_, stored): (_, toml::Value) = RunDir::read(run)?;
-    let config = || run.join(files::CONFIG).display().to_string();
-    stored
-        .get("experiment")
-        .cloned()
-        .with_context(|| format!("{} has no [experiment]", config()))?
-        .try_into()
-        .with_context(config)
-}
-
 /// Evaluates the agent `pick` names of the run in `run`: on the embedded simulator, one
 /// lap of each of the run's evaluation tracks (the thesis's four unless `--eval-track`
 /// said otherwise); over UDP, one lap of the server's track (named `track` in the table).
@@ -365,11 +353,12 @@ pub fn evaluate_run(
     track: &str,
 ) -> Result<Vec<LapResult>> {
     let agent = SavedAgent::open_pick(run, pick)?;
-    let repeat = crate::saved_agent::action_repeat(run)?;
+    let stored = stored_experiment(run)?;
+    let repeat = stored.env.action_repeat;
     let label = agent.label();
     let driver = driver(run, pick)?;
     let laps: Vec<LapResult> = match link {
-        LinkSpec::Embedded => stored_experiment(run)?
+        LinkSpec::Embedded => stored
             .eval_tracks
             .iter()
             .map(|spec| {
@@ -639,14 +628,8 @@ mod tests {
     }
 
     #[test]
-    fn rolling_starts_and_action_repeat_are_recorded_and_checked() {
+    fn action_repeat_is_recorded_and_0_refused() {
         let tmp = tempfile::tempdir().unwrap();
-        let args = RunArgs {
-            rolling_starts: true,
-            ..RunArgs::default()
-        };
-        let exp: NeatExperiment = args.experiment(&tmp.path().join("run")).unwrap();
-        assert!(exp.experiment.rolling_starts);
         let held: NeatExperiment = RunArgs {
             action_repeat: Some(5),
             ..RunArgs::default()
@@ -665,6 +648,17 @@ mod tests {
         };
         let err = zero.experiment::<NeatExperiment>(&tmp.path().join("run"));
         assert!(format!("{:#}", err.expect_err("refused")).contains("--action-repeat 0"));
+    }
+
+    #[test]
+    fn rolling_starts_are_recorded_for_laps_and_refused_for_thesis_text() {
+        let tmp = tempfile::tempdir().unwrap();
+        let args = RunArgs {
+            rolling_starts: true,
+            ..RunArgs::default()
+        };
+        let exp: NeatExperiment = args.experiment(&tmp.path().join("run")).unwrap();
+        assert!(exp.experiment.rolling_starts);
         let stored = toml::to_string(&exp).unwrap();
         assert!(stored.contains("rolling_starts = true"), "{stored}");
         let plain: NeatExperiment = RunArgs::default()

@@ -168,25 +168,17 @@ impl SavedAgent {
     }
 }
 
-/// The ticks each action of the run in `dir` is held for (`--action-repeat`, stored as
-/// `[experiment.env] action_repeat`; 1 for runs without it): its agent drives laps so.
-pub fn action_repeat(dir: &Path) -> Result<u32> {
+/// The shared part of the config stored in the run directory `dir`: its tracks, and the
+/// environment its agent drives laps in (an action held for `env.action_repeat` ticks).
+pub fn stored_experiment(dir: &Path) -> Result<crate::train::Experiment> {
     let (_, stored): (_, toml::Value) = RunDir::read(dir)?;
-    let ticks = stored
+    let config = || dir.join(files::CONFIG).display().to_string();
+    stored
         .get("experiment")
-        .and_then(|e| e.get("env"))
-        .and_then(|e| e.get("action_repeat"))
-        .and_then(toml::Value::as_integer)
-        .unwrap_or(1);
-    u32::try_from(ticks)
-        .ok()
-        .filter(|&t| t >= 1)
-        .with_context(|| {
-            format!(
-                "{}: action_repeat = {ticks} is not a number of ticks ≥ 1",
-                dir.join(files::CONFIG).display()
-            )
-        })
+        .cloned()
+        .with_context(|| format!("{} has no [experiment]", config()))?
+        .try_into()
+        .with_context(config)
 }
 
 /// The table label of the run in `dir`, from its manifest.

@@ -106,7 +106,8 @@ pub fn selection_lap(
     dir: &RunDir,
     track: &Track,
     episode: u64,
-    (policy, action_repeat): (&mut dyn Policy, u32),
+    policy: &mut dyn Policy,
+    action_repeat: u32,
     save_agent: impl FnOnce() -> Result<()>,
 ) -> Result<bool> {
     let lap = evaluation_lap("selection", track, &mut Held::new(policy, action_repeat))?;
@@ -179,19 +180,19 @@ mod tests {
         let track = Track::builtin("e-track-5").unwrap();
         assert_eq!(best_lap(dir.path()).unwrap(), None);
 
-        assert!(selection_lap(&dir, &track, 50, (&mut driver(0.6), 1), || Ok(())).unwrap());
+        assert!(selection_lap(&dir, &track, 50, &mut driver(0.6), 1, || Ok(())).unwrap());
         let first = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(first.episode, 50);
         // Parked: no lap, never the best.
         let mut parked = |_: &[f32]| [0.0_f32, -1.0];
-        assert!(!selection_lap(&dir, &track, 100, (&mut parked, 1), || Ok(())).unwrap());
+        assert!(!selection_lap(&dir, &track, 100, &mut parked, 1, || Ok(())).unwrap());
         // Faster: the new best.
-        assert!(selection_lap(&dir, &track, 150, (&mut driver(1.0), 1), || Ok(())).unwrap());
+        assert!(selection_lap(&dir, &track, 150, &mut driver(1.0), 1, || Ok(())).unwrap());
         let best = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(best.episode, 150);
         assert!(best.lap_time_s < first.lap_time_s, "{best:?} vs {first:?}");
         // Slower again: the best stays.
-        assert!(!selection_lap(&dir, &track, 200, (&mut driver(0.6), 1), || Ok(())).unwrap());
+        assert!(!selection_lap(&dir, &track, 200, &mut driver(0.6), 1, || Ok(())).unwrap());
         assert_eq!(best_lap(dir.path()).unwrap(), Some(best));
 
         let finished = finished_laps(dir.path()).unwrap();

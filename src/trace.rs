@@ -718,7 +718,9 @@ pub fn record_agent_lap(
         crate::saved_agent::driver(run, pick)?
     );
     let mut policy = agent.policy()?;
-    let repeat = crate::saved_agent::action_repeat(run)?;
+    let repeat = crate::saved_agent::stored_experiment(run)?
+        .env
+        .action_repeat;
     let mut held = crate::policy::Held::new(policy.as_mut(), repeat);
     record_lap(&driver, track, &mut held).with_context(|| format!("the lap of {}", run.display()))
 }

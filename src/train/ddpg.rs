@@ -99,11 +99,17 @@ pub fn train(
         on_episode,
         |agent, episode| {
             let mut policy = FrozenPolicy(MlpActor::freeze(agent.actor()));
-            let repeat = exp.experiment.env.action_repeat;
-            selection_lap(dir, &track, episode, (&mut policy, repeat), || {
-                crate::fault::before_foreign_write();
-                Ok(agent.save(dir.file(files::BEST_DDPG), false)?)
-            })?;
+            selection_lap(
+                dir,
+                &track,
+                episode,
+                &mut policy,
+                exp.experiment.env.action_repeat,
+                || {
+                    crate::fault::before_foreign_write();
+                    Ok(agent.save(dir.file(files::BEST_DDPG), false)?)
+                },
+            )?;
             Ok(())
         },
     )

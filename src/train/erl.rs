@@ -205,13 +205,19 @@ pub fn train(
     let on_checkpoint = |agent: &Ddpg<GenomeActor>, episode: u64| -> Result<()> {
         let trained = write_trained(agent)?;
         let mut policy = FrozenPolicy(agent.actor().to_frozen());
-        let repeat = exp.experiment.env.action_repeat;
-        selection_lap(dir, &track, episode, (&mut policy, repeat), || {
-            Ok(genome_file::write(
-                &dir.file(files::BEST_TRAINED_GENOME),
-                &trained,
-            )?)
-        })?;
+        selection_lap(
+            dir,
+            &track,
+            episode,
+            &mut policy,
+            exp.experiment.env.action_repeat,
+            || {
+                Ok(genome_file::write(
+                    &dir.file(files::BEST_TRAINED_GENOME),
+                    &trained,
+                )?)
+            },
+        )?;
         Ok(())
     };
     let agent = train_actor(

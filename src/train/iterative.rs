@@ -329,13 +329,19 @@ pub fn train(
             .context("cannot convert the round's trained genome")?;
         let mut policy = FrozenPolicy(actor.to_frozen());
         let episodes = erl.episodes_done() as u64;
-        let repeat = exp.experiment.env.action_repeat;
-        selection_lap(dir, &track, episodes, (&mut policy, repeat), || {
-            Ok(genome_file::write(
-                &dir.file(files::BEST_TRAINED_GENOME),
-                &outcome.trained,
-            )?)
-        })?;
+        selection_lap(
+            dir,
+            &track,
+            episodes,
+            &mut policy,
+            exp.experiment.env.action_repeat,
+            || {
+                Ok(genome_file::write(
+                    &dir.file(files::BEST_TRAINED_GENOME),
+                    &outcome.trained,
+                )?)
+            },
+        )?;
         if let Some(agent) = erl.agent() {
             genome_file::write(
                 &dir.file(files::TRAINED_GENOME),

@@ -166,12 +166,12 @@ pub fn train(
             && let Some(genome) = &generation_best
         {
             let mut policy = NetworkPolicy::new(genome, &config)?;
-            let repeat = exp.experiment.env.action_repeat;
             selection_lap(
                 dir,
                 &track,
                 progress.episodes_done,
-                (&mut policy, repeat),
+                &mut policy,
+                exp.experiment.env.action_repeat,
                 || {
                     genome_file::write(&dir.file(files::BEST_LAP_GENOME), genome)?;
                     let dot = neat_core::dot::to_dot(genome, &config.genome, &Default::default());
