@@ -93,15 +93,20 @@ fn two_links_to_a_two_client_server_share_each_generation_and_change_no_result()
     assert_eq!(outcome(&pooled), outcome(&single));
 }
 
-#[test]
-fn the_cli_trains_neat_against_erl_racing_serve_and_a_second_client_follows() {
-    let exe = env!("CARGO_BIN_EXE_erl-racing");
-    // A free port for `serve` (the OS picks one; it is free again once dropped).
-    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+/// A free loopback port for a server the test starts (the OS picks one; it is free again
+/// once dropped).
+fn free_port() -> u16 {
+    std::net::UdpSocket::bind("127.0.0.1:0")
         .unwrap()
         .local_addr()
         .unwrap()
-        .port();
+        .port()
+}
+
+#[test]
+fn the_cli_trains_neat_against_erl_racing_serve_and_a_second_client_follows() {
+    let exe = env!("CARGO_BIN_EXE_erl-racing");
+    let port = free_port();
     let mut server = std::process::Command::new(exe)
         .args(["serve", "--track", "e-track-5", "--timeout-ms", "1000"])
         .args(["--port", &port.to_string()])
@@ -147,11 +152,7 @@ fn the_cli_launches_its_server_with_torcs_command_and_relaunches_it() {
     // `erl-racing serve` stands in for TORCS: the launcher starts it before the first
     // episode and starts a fresh one every 10 episodes; the link identifies afresh.
     let exe = env!("CARGO_BIN_EXE_erl-racing");
-    let port = std::net::UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
+    let port = free_port();
     let tmp = tempfile::tempdir().unwrap();
     let out = std::process::Command::new(exe)
         .args([
