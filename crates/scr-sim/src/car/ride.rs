@@ -38,15 +38,12 @@ pub struct Ride {
     pitch: (f64, f64),
     /// Body roll, rad (+ = left side up), and its rate.
     roll: (f64, f64),
+    /// False only while every state above is exactly zero (then a smooth
+    /// road needs no work): cheaper to test every step than the states.
+    moving: bool,
 }
 
 impl Ride {
-    /// Whether every state is exactly zero: then a smooth road needs no work.
-    #[inline]
-    fn at_rest(&self) -> bool {
-        *self == Ride::default()
-    }
-
     /// Body heave above the quasi-static ride, m.
     pub fn heave(&self) -> f64 {
         self.heave.0
@@ -59,6 +56,7 @@ impl Ride {
     /// Returns the tyre loads, and updates `ride_height` to the distance
     /// from each wheel's attachment to the road (what the ground effect
     /// reads). On a smooth road at rest both come back unchanged.
+    #[inline]
     pub fn step(
         &mut self,
         p: &CarParams,
@@ -68,9 +66,24 @@ impl Ride {
         roughness: &[f64; 4],
         dt: f64,
     ) -> [f64; 4] {
-        if roughness.iter().all(|&r| r == 0.0) && self.at_rest() {
+        if !self.moving && roughness.iter().all(|&r| r == 0.0) {
             return *quasi_static;
         }
+        self.moving = true;
+        self.perturbed(p, mass, quasi_static, ride_height, roughness, dt)
+    }
+
+    /// [`Ride::step`] once the suspension is moving (or the road is rough).
+    #[inline(never)]
+    fn perturbed(
+        &mut self,
+        p: &CarParams,
+        mass: f64,
+        quasi_static: &[f64; 4],
+        ride_height: &mut [f64; 4],
+        roughness: &[f64; 4],
+        dt: f64,
+    ) -> [f64; 4] {
         let s = &p.suspension;
         let b = s.bellcrank;
         let (sin_pitch, sin_roll) = (sine(self.pitch.0), sine(self.roll.0));

@@ -205,7 +205,9 @@ impl Car {
     }
 
     /// One 2 ms step in simuv2's order: each block below is one stage of
-    /// `SimUpdate` (torcs-semantics §3.1).
+    /// `SimUpdate` (torcs-semantics §3.1). The stages are inlined into it:
+    /// as calls they pass their arrays through memory, about a tenth of
+    /// the step's instructions.
     fn physics_step(&mut self, c: &Controls, ground: &impl Ground) {
         let [fr_sc, fl_sc] = self.steer_and_engine(c);
         let (sin_yaw, cos_yaw) = self.state.yaw.sin_cos();
@@ -219,6 +221,7 @@ impl Car {
 
     /// Steering, gearbox and engine torque (run even when the car is still);
     /// returns the (sin, cos) of the FR and FL wheel angles.
+    #[inline(always)]
     fn steer_and_engine(&mut self, c: &Controls) -> [(f64, f64); 2] {
         let dt = PHYSICS_DT;
         let p = &self.params;
@@ -253,6 +256,7 @@ impl Car {
     /// Aero, then quasi-static wheel loads: weight, downforce, and the
     /// pitch and roll moments of last step's tyre forces; then the
     /// suspension's answer to the roughness under the wheels.
+    #[inline(always)]
     fn wheel_loads(&mut self, surface: &[Surface; 4]) -> Loads {
         let p = &self.params;
         let s = &self.state;
@@ -306,6 +310,7 @@ impl Car {
     }
 
     /// The four tyres: slips, the magic formula, smoothing, body frame.
+    #[inline(always)]
     fn tyre_forces(
         &mut self,
         fz: &[f64; 4],
@@ -362,6 +367,7 @@ impl Car {
     }
 
     /// Brakes, differential, wheel spin and engine speed.
+    #[inline(always)]
     fn spin_wheels(&mut self, c: &Controls, road_torque: &[f64; 4]) {
         let dt = PHYSICS_DT;
         let p = &self.params;
@@ -411,6 +417,7 @@ impl Car {
 
     /// Body: forces, rolling resistance, semi-implicit Euler; then the ride
     /// height and vertical speed the sensors read.
+    #[inline(always)]
     fn move_body(
         &mut self,
         loads: &Loads,

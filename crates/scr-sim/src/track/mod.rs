@@ -383,27 +383,28 @@ impl Track {
             _ => pos.to_start / p.radius,
         };
         let (zone, s) = self.zone_at(pos);
-        self.roughness_in(p, zone, s, ts, pos.to_start, pos.to_right)
-    }
-
-    /// TORCS's roughness term at a point of piece `p` in `zone` (surface
-    /// `s`): `tr` and `lg` are taken in the TORCS segment the point lies on
-    /// (the main piece, or its border or side), as `RtTrackHeightL` takes
-    /// them. `ts` is the local `to_start` (an angle in turns), `to_start`
-    /// the same in metres along the centre line.
-    fn roughness_in(
-        &self,
-        p: &Piece,
-        zone: Zone,
-        s: usize,
-        ts: f64,
-        to_start: f64,
-        to_right: f64,
-    ) -> f64 {
         let rough = &self.roughness[s];
         if rough.is_smooth() {
             return 0.0;
         }
+        self.roughness_in(p, rough, zone, ts, pos.to_start, pos.to_right)
+    }
+
+    /// TORCS's roughness term at a point of piece `p` in `zone`, whose
+    /// surface has the roughness `rough` (not smooth): `tr` and `lg` are
+    /// taken in the TORCS segment the point lies on (the main piece, or its
+    /// border or side), as `RtTrackHeightL` takes them. `ts` is the local
+    /// `to_start` (an angle in turns), `to_start` the same in metres along
+    /// the centre line.
+    fn roughness_in(
+        &self,
+        p: &Piece,
+        rough: &Roughness,
+        zone: Zone,
+        ts: f64,
+        to_start: f64,
+        to_right: f64,
+    ) -> f64 {
         let side = match zone {
             Zone::Asphalt => return rough.height(to_right, to_start),
             Zone::Border(side) | Zone::Side(side) | Zone::Beyond(side) => side,
@@ -452,6 +453,7 @@ impl Track {
     }
 
     /// [`Track::height_at`] from piece, metres from its start and `to_right`.
+    #[inline]
     fn height_in(&self, piece: usize, to_start: f64, to_right: f64) -> f64 {
         let p = &self.pieces[piece];
         let ts = match p.kind {
@@ -471,18 +473,22 @@ impl Track {
         let (zone, s) = zone_in(p, to_start, to_right, p.width - to_right);
         let m = self.materials[s];
         let height = self.height_in(piece, to_start, to_right);
-        let roughness = self.roughness_in(p, zone, s, ts, to_start, to_right);
+        // Most of a lap is on smooth surfaces: test that here and leave the
+        // segment arithmetic of a rough one out of line.
+        let rough = &self.roughness[s];
+        let (height, roughness) = if rough.is_smooth() {
+            (height, 0.0)
+        } else {
+            let r = self.roughness_in(p, rough, zone, ts, to_start, to_right);
+            // `+ 0.0` would turn a −0 height into +0: keep the heights
+            // where the roughness term vanishes bit for bit.
+            (if r == 0.0 { height } else { height + r }, r)
+        };
         (
             Surface {
                 friction: m.friction,
                 rolling_resistance: m.rolling_resistance,
-                // `+ 0.0` would turn a −0 height into +0: keep the smooth
-                // surfaces' heights bit for bit.
-                height: if roughness == 0.0 {
-                    height
-                } else {
-                    height + roughness
-                },
+                height,
                 roughness,
             },
             piece,
