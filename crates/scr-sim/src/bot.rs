@@ -1,8 +1,9 @@
 //! Reference drivers: the built-in bot that knows the track (a racing line,
 //! a speed profile from curvature and grip, pure-pursuit steering, automatic
 //! gears) and the simple documented SCR driver of the TORCS reference runs;
-//! and the open-loop off-road probe of the TORCS recordings
-//! ([`offroad_probe`]).
+//! the open-loop off-road probe of the TORCS recordings
+//! ([`offroad_probe`]); and the public SCR example client that showed the
+//! off-road gap ([`snakeoil`]).
 //!
 //! Both drive from an SCR [`SensorFrame`] alone, so they run against real
 //! TORCS as well as against the simulator (which uses the bot's speed profile for
@@ -11,6 +12,7 @@
 pub mod offroad_probe;
 pub mod racing_line;
 pub mod simple_driver;
+pub mod snakeoil;
 pub mod speed_profile;
 
 pub use simple_driver::SimpleDriver;

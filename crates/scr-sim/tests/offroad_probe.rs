@@ -8,9 +8,8 @@
 use std::path::PathBuf;
 
 use scr_proto::SensorFrame;
-use scr_sim::bot::offroad_probe::{
-    self, PhaseFigures, ProbePhase, ProbeTick, SpinWatchingThrottle,
-};
+use scr_sim::bot::offroad_probe::{self, PhaseFigures, ProbePhase, ProbeTick};
+use scr_sim::bot::snakeoil::{SnakeoilExample, SpinWatchingThrottle};
 use scr_sim::car::fidelity::E_TRACK_2_ASPHALT;
 use scr_sim::car::{Car, CarParams, Controls};
 use scr_sim::surface::{Ground, RoughGround, Roughness, Surface};
@@ -221,4 +220,72 @@ fn gravel_roughness_bogs_a_spin_watching_client_down() {
         rough < 0.85 * smooth,
         "rough {rough:.1} vs smooth {smooth:.1} km/h"
     );
+}
+
+/// What snakeoil's example client does in turn 12b of e-track-2, the 20 m
+/// hairpin whose outside is a gravel trap: the ticks it spends there below
+/// 15 km/h with the throttle at 0.7 or more (TORCS's car sinks to about
+/// 10 km/h there at throttle 0.8–1.0 in 1st near SCR rpm 1400).
+#[derive(Debug)]
+struct BogDown {
+    seconds: f64,
+    mean_speed: f64,
+    mean_rpm: f64,
+    all_in_first_on_gravel: bool,
+}
+
+fn bog_down_in_turn_12b(track: Track) -> BogDown {
+    let mut sim = Simulation::new(track, SimConfig::default());
+    let mut client = SnakeoilExample::default();
+    let mut frame = SensorFrame::default();
+    let (mut seconds, mut speed, mut rpm, mut n) = (0.0, 0.0, 0.0, 0);
+    let mut all_in_first_on_gravel = true;
+    for _ in 0..9000 {
+        sim.sensors_into(&mut frame);
+        let action = client.drive(&frame);
+        let segment = sim.track().segment_name(sim.location().segment);
+        if segment == "turn 12c" {
+            break;
+        }
+        let bogged = segment.starts_with("turn 12b") && frame.speed_x < 15.0 && action.accel >= 0.7;
+        let (x, y, _) = sim.car().pose();
+        let under = sim.track().surface_at(x, y);
+        let dt = sim.step(&action).dt;
+        if bogged {
+            seconds += dt;
+            speed += frame.speed_x;
+            rpm += frame.rpm;
+            n += 1;
+            all_in_first_on_gravel &= frame.gear == 1 && under.rolling_resistance == 0.3;
+        }
+    }
+    let n = f64::from(n.max(1));
+    BogDown {
+        seconds,
+        mean_speed: speed / n,
+        mean_rpm: rpm / n,
+        all_in_first_on_gravel,
+    }
+}
+
+#[test]
+fn snakeoil_bogs_down_in_turn_12b_gravel_as_in_torcs() {
+    // On a straight strip of the same gravel the client holds 30 km/h and
+    // more (above); in the hairpin's trap the car crabs through the rough
+    // gravel, uphill, steering back to the road, and sinks as TORCS's does.
+    let b = bog_down_in_turn_12b(e_track_2());
+    assert!(b.seconds >= 3.0, "{b:?}");
+    assert!((5.0..15.0).contains(&b.mean_speed), "{b:?}");
+    assert!((1000.0..2000.0).contains(&b.mean_rpm), "{b:?}");
+    assert!(b.all_in_first_on_gravel, "{b:?}");
+    // The roughness is part of it: with smooth gravel the spin rule trips
+    // far less and the car leaves the trap above 15 km/h.
+    let mut smooth_gravel = e_track_2().data().clone();
+    for (name, m) in smooth_gravel.surfaces.iter_mut() {
+        if name.contains("gravel") {
+            m.roughness = 0.0;
+        }
+    }
+    let smooth = bog_down_in_turn_12b(Track::from_data(smooth_gravel).unwrap());
+    assert!(smooth.seconds < 0.5 * b.seconds, "{smooth:?} vs {b:?}");
 }
