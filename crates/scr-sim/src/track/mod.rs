@@ -479,7 +479,12 @@ impl Track {
         let (height, roughness) = if rough.is_smooth() {
             (height, 0.0)
         } else {
-            let r = self.roughness_in(p, rough, zone, ts, to_start, to_right);
+            // On the asphalt the segment is the piece itself.
+            let r = if zone == Zone::Asphalt {
+                rough.height(to_right, to_start)
+            } else {
+                self.roughness_in(p, rough, zone, ts, to_start, to_right)
+            };
             // `+ 0.0` would turn a −0 height into +0: keep the heights
             // where the roughness term vanishes bit for bit.
             (if r == 0.0 { height } else { height + r }, r)
