@@ -82,6 +82,11 @@ pub struct RunArgs {
     /// [default: 1].
     #[arg(long, value_name = "TICKS")]
     pub action_repeat: Option<u32>,
+    /// DDPG updates per environment step, for the DDPG stages (beyond the thesis, which
+    /// makes one; with --action-repeat K, K keeps its updates per tick; docs/tasks.md)
+    /// [default: 1].
+    #[arg(long, value_name = "N")]
+    pub updates_per_step: Option<u32>,
     /// Steps an episode may last at most [default: the task's, 8000 for laps, 1000 for
     /// thesis-text].
     #[arg(long, value_name = "STEPS")]
@@ -188,6 +193,12 @@ impl RunArgs {
             given.push((
                 format!("--action-repeat {ticks}"),
                 Setting::ActionRepeat(ticks),
+            ));
+        }
+        if let Some(updates) = self.updates_per_step {
+            given.push((
+                format!("--updates-per-step {updates}"),
+                Setting::UpdatesPerStep(updates),
             ));
         }
         if self.rolling_starts {
@@ -648,6 +659,44 @@ mod tests {
         };
         let err = zero.experiment::<NeatExperiment>(&tmp.path().join("run"));
         assert!(format!("{:#}", err.expect_err("refused")).contains("--action-repeat 0"));
+    }
+
+    #[test]
+    fn updates_per_step_is_recorded_for_ddpg_stages_and_0_or_neat_refused() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let erl: ErlExperiment = RunArgs {
+            updates_per_step: Some(5),
+            ..RunArgs::default()
+        }
+        .experiment(&run)
+        .unwrap();
+        assert_eq!(erl.ddpg.updates_per_step, 5);
+        assert!(
+            toml::to_string(&erl)
+                .unwrap()
+                .contains("updates_per_step = 5")
+        );
+        let plain: DdpgExperiment = RunArgs::default().experiment(&run).unwrap();
+        assert_eq!(plain.ddpg.updates_per_step, 1, "the thesis's one update");
+        let refusal = |updates: u32, neat: bool| -> String {
+            let args = RunArgs {
+                updates_per_step: Some(updates),
+                ..RunArgs::default()
+            };
+            let err = if neat {
+                args.experiment::<NeatExperiment>(&run).map(drop)
+            } else {
+                args.experiment::<DdpgExperiment>(&run).map(drop)
+            };
+            format!("{:#}", err.expect_err("refused"))
+        };
+        let zero = refusal(0, false);
+        assert!(
+            zero.contains("--updates-per-step 0") && zero.contains("at least 1 update"),
+            "{zero}"
+        );
+        assert!(refusal(3, true).contains("neat has no DDPG stage"));
     }
 
     #[test]

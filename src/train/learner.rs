@@ -77,6 +77,8 @@ pub enum Setting {
     RollingStarts,
     /// `--action-repeat`: ticks each action is held for.
     ActionRepeat(u32),
+    /// `--updates-per-step`: DDPG updates per environment step (the DDPG stages').
+    UpdatesPerStep(u32),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--neat-config`: the NEAT config's INI text (checked to parse).
@@ -154,12 +156,23 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 Ok(())
             }
             Setting::NeatIni(ini) => self.set_neat_ini(ini),
+            Setting::UpdatesPerStep(updates) => {
+                let changes = toml::Table::from_iter([(
+                    "updates_per_step".to_owned(),
+                    toml::Value::Integer(i64::from(*updates)),
+                )]);
+                self.apply(&Setting::Ddpg(changes))
+            }
             Setting::Ddpg(changes) => {
                 let name = Self::ALGORITHM.name();
                 let ddpg = self
                     .ddpg_mut()
                     .with_context(|| format!("{name} has no DDPG stage"))?;
-                *ddpg = overlay(ddpg, changes)?;
+                let changed = overlay(ddpg, changes)?;
+                if changed.updates_per_step == 0 {
+                    bail!("a DDPG step makes at least 1 update (updates_per_step = 0)");
+                }
+                *ddpg = changed;
                 Ok(())
             }
         }

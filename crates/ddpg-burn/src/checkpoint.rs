@@ -35,8 +35,10 @@ const MAGIC: &[u8; 8] = b"DDPGCKPT";
 /// Format version written in the header. Version 2 added
 /// `DdpgConfig::{critic_action, output_init}`; version 3 added the header's length and
 /// checksum (earlier files have no header and are refused as "not a checkpoint"); version
-/// 4 added `DdpgConfig::action_gradient`. Version 3 files still load, as `Plain`.
-const VERSION: u32 = 4;
+/// 4 added `DdpgConfig::action_gradient`, version 5 `DdpgConfig::updates_per_step`.
+/// Version 3 and 4 files still load, with the thesis's values for what they lack
+/// (`Plain`, one update per step).
+const VERSION: u32 = 5;
 
 /// The oldest version [`unframe`] accepts.
 const OLDEST_READABLE: u32 = 3;
@@ -150,12 +152,14 @@ impl<A: Actor> Ddpg<A> {
             path: path.to_path_buf(),
             detail: format!("decoding the agent: {e}"),
         };
-        let file: AgentFile = if version == OLDEST_READABLE {
-            postcard::from_bytes::<AgentFile<ConfigV3>>(payload)
+        let file: AgentFile = match version {
+            3 => postcard::from_bytes::<AgentFile<ConfigV3>>(payload)
                 .map_err(decoding)?
-                .upgrade()
-        } else {
-            postcard::from_bytes(payload).map_err(decoding)?
+                .upgrade(),
+            4 => postcard::from_bytes::<AgentFile<ConfigV4>>(payload)
+                .map_err(decoding)?
+                .upgrade(),
+            _ => postcard::from_bytes(payload).map_err(decoding)?,
         };
         let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
         if (file.obs_dim, file.act_dim) != (obs, act) {
@@ -238,29 +242,60 @@ struct ConfigV3 {
     output_init: crate::networks::OutputInit,
 }
 
-impl AgentFile<ConfigV3> {
+/// [`DdpgConfig`] as version 4 laid it out, before `updates_per_step`: version 3's fields
+/// and then the action gradient (postcard writes a nested struct's fields in line, so the
+/// bytes are the same as one flat struct's).
+#[derive(Deserialize)]
+struct ConfigV4 {
+    v3: ConfigV3,
+    action_gradient: crate::config::ActionGradient,
+}
+
+impl From<ConfigV3> for DdpgConfig {
+    fn from(c: ConfigV3) -> Self {
+        ConfigV4 {
+            v3: c,
+            action_gradient: crate::config::ActionGradient::Plain,
+        }
+        .into()
+    }
+}
+
+impl From<ConfigV4> for DdpgConfig {
+    fn from(
+        ConfigV4 {
+            v3: c,
+            action_gradient,
+        }: ConfigV4,
+    ) -> Self {
+        DdpgConfig {
+            hidden: c.hidden,
+            buffer_size: c.buffer_size,
+            batch_size: c.batch_size,
+            gamma: c.gamma,
+            tau: c.tau,
+            lr_actor: c.lr_actor,
+            lr_critic: c.lr_critic,
+            learning_starts: c.learning_starts,
+            ou_mu: c.ou_mu,
+            ou_theta: c.ou_theta,
+            ou_sigma: c.ou_sigma,
+            ou_steps: c.ou_steps,
+            checkpoint_every: c.checkpoint_every,
+            seed: c.seed,
+            critic_action: c.critic_action,
+            output_init: c.output_init,
+            action_gradient,
+            updates_per_step: 1,
+        }
+    }
+}
+
+impl<C: Into<DdpgConfig>> AgentFile<C> {
+    /// The file with its config brought to today's layout.
     fn upgrade(self) -> AgentFile {
-        let c = self.config;
         AgentFile {
-            config: DdpgConfig {
-                hidden: c.hidden,
-                buffer_size: c.buffer_size,
-                batch_size: c.batch_size,
-                gamma: c.gamma,
-                tau: c.tau,
-                lr_actor: c.lr_actor,
-                lr_critic: c.lr_critic,
-                learning_starts: c.learning_starts,
-                ou_mu: c.ou_mu,
-                ou_theta: c.ou_theta,
-                ou_sigma: c.ou_sigma,
-                ou_steps: c.ou_steps,
-                checkpoint_every: c.checkpoint_every,
-                seed: c.seed,
-                critic_action: c.critic_action,
-                output_init: c.output_init,
-                action_gradient: crate::config::ActionGradient::Plain,
-            },
+            config: self.config.into(),
             obs_dim: self.obs_dim,
             act_dim: self.act_dim,
             env_steps: self.env_steps,
@@ -366,32 +401,62 @@ mod tests {
         assert_eq!(unframe(path, &framed).unwrap(), (VERSION, &b"payload"[..]));
     }
 
-    #[test]
-    fn a_version_3_file_loads_with_the_plain_action_gradient() {
-        let device = burn::tensor::Device::flex();
-        let config = DdpgConfig::thesis().with_seed(5);
-        let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
-        let dir = tempfile::tempdir().unwrap();
-        let v4 = dir.path().join("v4.ddpg");
-        saved.save(&v4, false).unwrap();
-        // Version 3's payload is version 4's without the config's last field, the
-        // action gradient's variant index (one byte, 0 for `Plain`).
-        let (_, payload) = unframe(&v4, &std::fs::read(&v4).unwrap())
+    /// The file `saved` writes, as version `version` laid it out: today's payload without
+    /// the config's last fields, whose bytes must be `expected`.
+    fn older_file(
+        saved: &Ddpg<crate::networks::MlpActor>,
+        dir: &Path,
+        version: u32,
+        expected: &[u8],
+    ) -> std::path::PathBuf {
+        let today = dir.join("today.ddpg");
+        saved.save(&today, false).unwrap();
+        let (_, payload) = unframe(&today, &std::fs::read(&today).unwrap())
             .map(|(v, p)| (v, p.to_vec()))
             .unwrap();
-        let end = postcard::to_stdvec(&config).unwrap().len();
-        assert_eq!(payload[end - 1], 0);
-        let mut old = payload[..end - 1].to_vec();
+        let end = postcard::to_stdvec(saved.config()).unwrap().len();
+        let cut = end - expected.len();
+        assert_eq!(
+            &payload[cut..end],
+            expected,
+            "the fields version {version} lacks"
+        );
+        let mut old = payload[..cut].to_vec();
         old.extend_from_slice(&payload[end..]);
         let mut framed = frame(&old);
-        framed[8..12].copy_from_slice(&OLDEST_READABLE.to_le_bytes());
-        let v3 = dir.path().join("v3.ddpg");
-        std::fs::write(&v3, framed).unwrap();
+        framed[8..12].copy_from_slice(&version.to_le_bytes());
+        let path = dir.join(format!("v{version}.ddpg"));
+        std::fs::write(&path, framed).unwrap();
+        path
+    }
 
+    #[test]
+    fn version_3_and_4_files_load_with_the_thesis_values_they_lack() {
+        let device = burn::tensor::Device::flex();
+        let dir = tempfile::tempdir().unwrap();
+        let obs = [0.1, -0.2, 0.3];
+
+        // Version 3 has neither the action gradient (variant 0, `Plain`) nor the updates
+        // per step (varint 1).
+        let config = DdpgConfig::thesis().with_seed(5);
+        let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
+        let v3 = older_file(&saved, dir.path(), 3, &[0, 1]);
         let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
         loaded.load(&v3).unwrap();
         assert_eq!(loaded.config(), &config);
-        let obs = [0.1, -0.2, 0.3];
+        assert_eq!(loaded.act(&obs, false), saved.act(&obs, false));
+
+        // Version 4 keeps its action gradient and gets one update per step.
+        let config = DdpgConfig {
+            action_gradient: crate::config::ActionGradient::Inverted,
+            ..DdpgConfig::thesis().with_seed(6)
+        };
+        let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
+        let v4 = older_file(&saved, dir.path(), 4, &[1]);
+        let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
+        loaded.load(&v4).unwrap();
+        assert_eq!(loaded.config(), &config);
+        assert_eq!(loaded.config().updates_per_step, 1);
         assert_eq!(loaded.act(&obs, false), saved.act(&obs, false));
     }
 }

@@ -51,6 +51,17 @@ pub struct DdpgConfig {
     /// How the actor follows the critic's ∂Q/∂a; the thesis's is [`ActionGradient::Plain`].
     #[serde(default)]
     pub action_gradient: ActionGradient,
+    /// Gradient steps per environment step (the update-to-data ratio); the thesis's is 1.
+    /// Beyond the thesis, opt-in: an environment that holds each action for K ticks gives
+    /// one transition per K ticks, and K updates per step keep the thesis's updates per
+    /// tick of driving.
+    #[serde(default = "one_update_per_step")]
+    pub updates_per_step: u32,
+}
+
+/// The thesis's update-to-data ratio, for configs written before the field existed.
+fn one_update_per_step() -> u32 {
+    1
 }
 
 /// How the actor update uses the critic's action gradient ∂Q/∂a.
@@ -103,6 +114,7 @@ impl DdpgConfig {
             critic_action: CriticAction::default(),
             output_init: OutputInit::default(),
             action_gradient: ActionGradient::Plain,
+            updates_per_step: 1,
         }
     }
 

@@ -214,12 +214,24 @@ impl<A: Actor> Ddpg<A> {
         Ok(())
     }
 
-    /// One DDPG update, or `None` during warm-up (fewer than `learning_starts`
-    /// transitions, or fewer than a batch).
+    /// The updates of one environment step: `updates_per_step` DDPG updates (the
+    /// thesis: one), returning the last one's losses, or `None` during warm-up (fewer
+    /// than `learning_starts` transitions, or fewer than a batch).
     ///
     /// A non-finite loss is reported as [`DdpgError::Diverged`] before it reaches the
-    /// networks; [`rollback`](Self::rollback) then restores the last good checkpoint.
+    /// networks, and the step's remaining updates are not made;
+    /// [`rollback`](Self::rollback) then restores the last good checkpoint.
     pub fn update(&mut self) -> Result<Option<Losses>, DdpgError> {
+        let mut losses = None;
+        for _ in 0..self.config.updates_per_step {
+            losses = self.update_once()?;
+        }
+        Ok(losses)
+    }
+
+    /// One DDPG update: a minibatch, the critic's regression step, the actor's ascent
+    /// step and both soft target updates.
+    fn update_once(&mut self) -> Result<Option<Losses>, DdpgError> {
         let n = self.config.batch_size;
         if self.buffer.len() < self.config.learning_starts.max(n) {
             return Ok(None);
@@ -683,6 +695,26 @@ mod tests {
             agent.update().unwrap().is_some(),
             "training goes on after rollback"
         );
+    }
+
+    #[test]
+    fn a_step_of_k_updates_is_k_single_updates() {
+        let mut single = filled_agent();
+        let mut triple = filled_agent();
+        triple.config.updates_per_step = 3;
+        let mut last = None;
+        for _ in 0..3 {
+            last = single.update().unwrap();
+        }
+        let step = triple.update().unwrap();
+        assert_eq!((single.updates(), triple.updates()), (3, 3));
+        assert_eq!(flat(&triple.actor), flat(&single.actor));
+        assert_eq!(flat(&triple.critic), flat(&single.critic));
+        assert_eq!(flat(&triple.target_actor), flat(&single.target_actor));
+        assert_eq!(flat(&triple.target_critic), flat(&single.target_critic));
+        assert_eq!(step, last, "the step reports its last update's losses");
+        triple.update().unwrap();
+        assert_eq!(triple.updates(), 6);
     }
 
     #[test]
