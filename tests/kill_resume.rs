@@ -336,3 +336,14 @@ fn ddpg_restored_after_a_collapse_resumes_to_the_same_run() {
     assert_eq!(restores, 1, "the run collapses and is restored once");
     killed_runs_resume_to_the_whole_run("ddpg", 10, exp, 8, &[files::GOOD_DDPG]);
 }
+
+/// Held actions and several updates per step: the checkpoint counts one transition per
+/// decision while `episodes.csv` counts ticks, and a resumed run must tell the two apart
+/// (40-tick episodes held 3 ticks at a time end on a cut-short hold).
+#[test]
+fn ddpg_with_held_actions_and_more_updates_resumes_to_the_same_run() {
+    let mut exp = ddpg();
+    exp.experiment.env.action_repeat = 3;
+    exp.ddpg.updates_per_step = 2;
+    killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 8, &[]);
+}

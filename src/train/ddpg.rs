@@ -135,16 +135,25 @@ pub fn train_actor<A: Actor>(
     mut on_checkpoint: impl FnMut(&Ddpg<A>, u64) -> Result<()>,
 ) -> Result<Ddpg<A>> {
     let schedule = Checkpoints::of(exp);
-    let mut progress = resume(dir, &mut agent, after, &schedule)?;
+    let mut progress = resume(
+        dir,
+        &mut agent,
+        after,
+        &schedule,
+        exp.experiment.env.action_repeat,
+    )?;
     let done = progress.episodes_done;
     let rows = check_episodes(dir, after.episodes + done, STAGE.progress, true)?;
     let stage_rows = &rows[after.episodes as usize..];
     let steps: u64 = stage_rows.iter().map(|r| u64::from(r.steps)).sum();
-    if progress.checkpoint_step.is_some_and(|s| s != steps) {
+    let repeat = exp.experiment.env.action_repeat;
+    let transitions = transitions_of(stage_rows, repeat);
+    if progress.checkpoint_step.is_some_and(|s| s != transitions) {
         return Err(RunDirError::Disagree {
             path: dir.file(files::EPISODES),
             problem: format!(
-                "its DDPG rows took {steps} steps, but {} observed {}",
+                "its DDPG rows took {transitions} transitions ({steps} ticks), but {} \
+                 observed {}",
                 STAGE.checkpoint,
                 agent.env_steps()
             ),
@@ -312,6 +321,16 @@ fn guard_after(exp: &DdpgExperiment, stage_rows: &[EpisodeRecord]) -> Option<Col
     Some(guard)
 }
 
+/// The transitions the agent observed in `rows`: one per decision, and an episode of
+/// `steps` ticks with each action held for `action_repeat` of them (the last hold cut
+/// short when the episode ends) makes ⌈steps / action_repeat⌉ decisions.
+fn transitions_of(rows: &[EpisodeRecord], action_repeat: u32) -> u64 {
+    let repeat = u64::from(action_repeat.max(1));
+    rows.iter()
+        .map(|r| u64::from(r.steps).div_ceil(repeat))
+        .sum()
+}
+
 /// Loads the checkpoint into `agent` and returns the progress to go on from. A
 /// checkpoint ahead of its progress file (the run was killed between the two writes) is
 /// taken when the rows logged up to the next checkpoint took exactly the transitions it
@@ -322,6 +341,7 @@ fn resume<A: Actor>(
     agent: &mut Ddpg<A>,
     after: After,
     schedule: &Checkpoints,
+    action_repeat: u32,
 ) -> Result<StageProgress> {
     let stored = match StageOnDisk::read(dir, STAGE)? {
         StageOnDisk::Fresh => return Ok(StageProgress::START),
@@ -353,7 +373,7 @@ fn resume<A: Actor>(
                 return Err(mismatch(dir, STAGE, observed, step, "transition"));
             };
             let steps: u64 = stage_rows[..=last].iter().map(|r| u64::from(r.steps)).sum();
-            if steps != observed {
+            if transitions_of(&stage_rows[..=last], action_repeat) != observed {
                 return Err(mismatch(dir, STAGE, observed, step, "transition"));
             }
             progress.episodes_done = last as u64 + 1;
