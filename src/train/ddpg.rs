@@ -135,18 +135,12 @@ pub fn train_actor<A: Actor>(
     mut on_checkpoint: impl FnMut(&Ddpg<A>, u64) -> Result<()>,
 ) -> Result<Ddpg<A>> {
     let schedule = Checkpoints::of(exp);
-    let mut progress = resume(
-        dir,
-        &mut agent,
-        after,
-        &schedule,
-        exp.experiment.env.action_repeat,
-    )?;
+    let repeat = exp.experiment.env.action_repeat;
+    let mut progress = resume(dir, &mut agent, after, &schedule, repeat)?;
     let done = progress.episodes_done;
     let rows = check_episodes(dir, after.episodes + done, STAGE.progress, true)?;
     let stage_rows = &rows[after.episodes as usize..];
     let steps: u64 = stage_rows.iter().map(|r| u64::from(r.steps)).sum();
-    let repeat = exp.experiment.env.action_repeat;
     let transitions = transitions_of(stage_rows, repeat);
     if progress.checkpoint_step.is_some_and(|s| s != transitions) {
         return Err(RunDirError::Disagree {
