@@ -87,6 +87,11 @@ pub struct RunArgs {
     /// [default: 1].
     #[arg(long, value_name = "N")]
     pub updates_per_step: Option<u32>,
+    /// DDPG updates at the start of each DDPG stage that train the critic alone, the actor
+    /// held as it started (beyond the thesis; for ERL, the evolved genome waits for a
+    /// critic that can judge it; docs/tasks.md) [default: 0].
+    #[arg(long, value_name = "UPDATES")]
+    pub critic_warmup: Option<u64>,
     /// Steps an episode may last at most [default: the task's, 8000 for laps, 1000 for
     /// thesis-text].
     #[arg(long, value_name = "STEPS")]
@@ -199,6 +204,12 @@ impl RunArgs {
             given.push((
                 format!("--updates-per-step {updates}"),
                 Setting::UpdatesPerStep(updates),
+            ));
+        }
+        if let Some(updates) = self.critic_warmup {
+            given.push((
+                format!("--critic-warmup {updates}"),
+                Setting::CriticWarmup(updates),
             ));
         }
         if self.rolling_starts {
@@ -697,6 +708,31 @@ mod tests {
             "{zero}"
         );
         assert!(refusal(3, true).contains("neat has no DDPG stage"));
+    }
+
+    #[test]
+    fn the_critic_warm_up_is_recorded_for_ddpg_stages_and_refused_for_neat() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let args = RunArgs {
+            critic_warmup: Some(20_000),
+            ..RunArgs::default()
+        };
+        let erl: ErlExperiment = args.experiment(&run).unwrap();
+        assert_eq!(erl.ddpg.critic_warmup_updates, 20_000);
+        assert!(
+            toml::to_string(&erl)
+                .unwrap()
+                .contains("critic_warmup_updates = 20000")
+        );
+        let plain: DdpgExperiment = RunArgs::default().experiment(&run).unwrap();
+        assert_eq!(plain.ddpg.critic_warmup_updates, 0, "the thesis has none");
+        let neat = args.experiment::<NeatExperiment>(&run).map(drop);
+        let err = format!("{:#}", neat.expect_err("refused"));
+        assert!(
+            err.contains("--critic-warmup 20000") && err.contains("neat has no DDPG stage"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -79,6 +79,8 @@ pub enum Setting {
     ActionRepeat(u32),
     /// `--updates-per-step`: DDPG updates per environment step (the DDPG stages').
     UpdatesPerStep(u32),
+    /// `--critic-warmup`: updates that train the critic alone (the DDPG stages').
+    CriticWarmup(u64),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--neat-config`: the NEAT config's INI text (checked to parse).
@@ -160,6 +162,14 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 let changes = toml::Table::from_iter([(
                     "updates_per_step".to_owned(),
                     toml::Value::Integer(i64::from(*updates)),
+                )]);
+                self.apply(&Setting::Ddpg(changes))
+            }
+            Setting::CriticWarmup(updates) => {
+                let updates = i64::try_from(*updates).context("too many warm-up updates")?;
+                let changes = toml::Table::from_iter([(
+                    "critic_warmup_updates".to_owned(),
+                    toml::Value::Integer(updates),
                 )]);
                 self.apply(&Setting::Ddpg(changes))
             }

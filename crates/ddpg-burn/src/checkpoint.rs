@@ -35,10 +35,10 @@ const MAGIC: &[u8; 8] = b"DDPGCKPT";
 /// Format version written in the header. Version 2 added
 /// `DdpgConfig::{critic_action, output_init}`; version 3 added the header's length and
 /// checksum (earlier files have no header and are refused as "not a checkpoint"); version
-/// 4 added `DdpgConfig::action_gradient`, version 5 `DdpgConfig::updates_per_step`.
-/// Version 3 and 4 files still load, with the thesis's values for what they lack
-/// (`Plain`, one update per step).
-const VERSION: u32 = 5;
+/// 4 added `DdpgConfig::action_gradient`, version 5 `DdpgConfig::updates_per_step`,
+/// version 6 `DdpgConfig::critic_warmup_updates`. Version 3 to 5 files still load, with
+/// the thesis's values for what they lack (`Plain`, one update per step, no warm-up).
+const VERSION: u32 = 6;
 
 /// The oldest version [`unframe`] accepts.
 const OLDEST_READABLE: u32 = 3;
@@ -159,6 +159,9 @@ impl<A: Actor> Ddpg<A> {
             4 => postcard::from_bytes::<AgentFile<ConfigV4>>(payload)
                 .map_err(decoding)?
                 .upgrade(),
+            5 => postcard::from_bytes::<AgentFile<ConfigV5>>(payload)
+                .map_err(decoding)?
+                .upgrade(),
             _ => postcard::from_bytes(payload).map_err(decoding)?,
         };
         let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
@@ -251,6 +254,13 @@ struct ConfigV4 {
     action_gradient: crate::config::ActionGradient,
 }
 
+/// [`DdpgConfig`] as version 5 laid it out, before `critic_warmup_updates`.
+#[derive(Deserialize)]
+struct ConfigV5 {
+    v4: ConfigV4,
+    updates_per_step: u32,
+}
+
 impl From<ConfigV3> for DdpgConfig {
     fn from(c: ConfigV3) -> Self {
         ConfigV4 {
@@ -262,11 +272,24 @@ impl From<ConfigV3> for DdpgConfig {
 }
 
 impl From<ConfigV4> for DdpgConfig {
+    fn from(v4: ConfigV4) -> Self {
+        ConfigV5 {
+            v4,
+            updates_per_step: 1,
+        }
+        .into()
+    }
+}
+
+impl From<ConfigV5> for DdpgConfig {
     fn from(
-        ConfigV4 {
-            v3: c,
-            action_gradient,
-        }: ConfigV4,
+        ConfigV5 {
+            v4: ConfigV4 {
+                v3: c,
+                action_gradient,
+            },
+            updates_per_step,
+        }: ConfigV5,
     ) -> Self {
         DdpgConfig {
             hidden: c.hidden,
@@ -286,7 +309,8 @@ impl From<ConfigV4> for DdpgConfig {
             critic_action: c.critic_action,
             output_init: c.output_init,
             action_gradient,
-            updates_per_step: 1,
+            updates_per_step,
+            critic_warmup_updates: 0,
         }
     }
 }
@@ -431,16 +455,16 @@ mod tests {
     }
 
     #[test]
-    fn version_3_and_4_files_load_with_the_thesis_values_they_lack() {
+    fn version_3_to_5_files_load_with_the_thesis_values_they_lack() {
         let device = burn::tensor::Device::flex();
         let dir = tempfile::tempdir().unwrap();
         let obs = [0.1, -0.2, 0.3];
 
-        // Version 3 has neither the action gradient (variant 0, `Plain`) nor the updates
-        // per step (varint 1).
+        // Version 3 has neither the action gradient (variant 0, `Plain`), the updates
+        // per step (varint 1) nor the critic's warm-up (varint 0).
         let config = DdpgConfig::thesis().with_seed(5);
         let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
-        let v3 = older_file(&saved, dir.path(), 3, &[0, 1]);
+        let v3 = older_file(&saved, dir.path(), 3, &[0, 1, 0]);
         let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
         loaded.load(&v3).unwrap();
         assert_eq!(loaded.config(), &config);
@@ -452,11 +476,24 @@ mod tests {
             ..DdpgConfig::thesis().with_seed(6)
         };
         let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
-        let v4 = older_file(&saved, dir.path(), 4, &[1]);
+        let v4 = older_file(&saved, dir.path(), 4, &[1, 0]);
         let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
         loaded.load(&v4).unwrap();
         assert_eq!(loaded.config(), &config);
         assert_eq!(loaded.config().updates_per_step, 1);
+        assert_eq!(loaded.act(&obs, false), saved.act(&obs, false));
+
+        // Version 5 keeps its updates per step and gets no warm-up.
+        let config = DdpgConfig {
+            updates_per_step: 4,
+            ..DdpgConfig::thesis().with_seed(7)
+        };
+        let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
+        let v5 = older_file(&saved, dir.path(), 5, &[0]);
+        let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
+        loaded.load(&v5).unwrap();
+        assert_eq!(loaded.config(), &config);
+        assert_eq!(loaded.config().critic_warmup_updates, 0);
         assert_eq!(loaded.act(&obs, false), saved.act(&obs, false));
     }
 }

@@ -57,6 +57,12 @@ pub struct DdpgConfig {
     /// tick of driving.
     #[serde(default = "one_update_per_step")]
     pub updates_per_step: u32,
+    /// Updates at the start of training that regress the critic alone, leaving the actor
+    /// and its target where they are; the thesis's is 0. Beyond the thesis, opt-in: an
+    /// actor that starts from an evolved genome (ERL) is otherwise moved at once along an
+    /// untrained critic's gradient, away from the driving it was handed.
+    #[serde(default)]
+    pub critic_warmup_updates: u64,
 }
 
 /// The thesis's update-to-data ratio, for configs written before the field existed.
@@ -115,6 +121,7 @@ impl DdpgConfig {
             output_init: OutputInit::default(),
             action_gradient: ActionGradient::Plain,
             updates_per_step: 1,
+            critic_warmup_updates: 0,
         }
     }
 

@@ -262,6 +262,19 @@ impl<A: Actor> Ddpg<A> {
         let (optim, lr) = (&mut self.critic_optim.0, self.config.lr_critic);
         in_place(&mut self.critic, |critic| optim.step(lr, critic, grads));
 
+        // During the critic's warm-up the actor and its target stay as they are; the
+        // actor's objective is still reported.
+        if self.updates < self.config.critic_warmup_updates {
+            let frozen_critic = self.critic.clone().no_grad();
+            let objective = frozen_critic.forward(obs.clone(), self.actor.forward(obs));
+            let actor_value = self.finite(objective.mean().neg(), "actor loss")?;
+            let (critic, tau) = (&self.critic, self.config.tau);
+            in_place(&mut self.target_critic, |target| {
+                soft_update(target, critic, tau)
+            });
+            return self.count_update(critic_value, actor_value);
+        }
+
         // Actor: ascend Q(s, μ(s)) through the freshly updated critic. The critic's own
         // weights need no gradient here, only the path through its input.
         let frozen_critic = self.critic.clone().no_grad();
@@ -306,8 +319,16 @@ impl<A: Actor> Ddpg<A> {
         in_place(&mut self.target_critic, |target| {
             soft_update(target, critic, tau)
         });
-        self.updates += 1;
+        self.count_update(critic_value, actor_value)
+    }
 
+    /// Counts an update made, taking the periodic last-good checkpoint when it is due.
+    fn count_update(
+        &mut self,
+        critic_value: f32,
+        actor_value: f32,
+    ) -> Result<Option<Losses>, DdpgError> {
+        self.updates += 1;
         if self.config.checkpoint_every > 0
             && self.updates.is_multiple_of(self.config.checkpoint_every)
         {
@@ -695,6 +716,42 @@ mod tests {
             agent.update().unwrap().is_some(),
             "training goes on after rollback"
         );
+    }
+
+    #[test]
+    fn the_critic_warm_up_leaves_the_actor_alone_then_ends() {
+        let mut plain = filled_agent();
+        let mut warm = filled_agent();
+        warm.config.critic_warmup_updates = 2;
+        let (actor, target_actor) = (flat(&warm.actor), flat(&warm.target_actor));
+        for _ in 0..2 {
+            let losses = warm.update().unwrap().expect("an update");
+            assert!(
+                losses.actor.is_finite(),
+                "the actor's objective is reported"
+            );
+            plain.update().unwrap();
+        }
+        assert_eq!(flat(&warm.actor), actor, "the actor waits for the critic");
+        assert_eq!(flat(&warm.target_actor), target_actor);
+        assert_eq!(
+            flat(&warm.critic),
+            flat(&plain.critic),
+            "the critic learns as usual"
+        );
+        assert_eq!(flat(&warm.target_critic), flat(&plain.target_critic));
+        assert_ne!(
+            flat(&plain.actor),
+            actor,
+            "without a warm-up the actor moves"
+        );
+        warm.update().unwrap();
+        assert_ne!(
+            flat(&warm.actor),
+            actor,
+            "after the warm-up the actor learns"
+        );
+        assert_ne!(flat(&warm.target_actor), target_actor);
     }
 
     #[test]
