@@ -263,10 +263,12 @@ impl<A: Actor> Ddpg<A> {
         in_place(&mut self.critic, |critic| optim.step(lr, critic, grads));
 
         // During the critic's warm-up the actor and its target stay as they are; the
-        // actor's objective is still reported.
+        // actor's objective is still reported, computed off the autodiff graph (a graph
+        // through the actor's parameters that is never differentiated is never freed).
         if self.updates < self.config.critic_warmup_updates {
-            let frozen_critic = self.critic.clone().no_grad();
-            let objective = frozen_critic.forward(obs.clone(), self.actor.forward(obs));
+            let obs = obs.inner();
+            let action = self.actor.valid().forward(obs.clone());
+            let objective = self.critic.valid().forward(obs, action);
             let actor_value = self.finite(objective.mean().neg(), "actor loss")?;
             let (critic, tau) = (&self.critic, self.config.tau);
             in_place(&mut self.target_critic, |target| {
