@@ -110,7 +110,9 @@ pub(crate) fn sine(x: f64) -> f64 {
     ];
     let p = C[0] + r2 * (C[1] + r2 * (C[2] + r2 * (C[3] + r2 * (C[4] + r2 * C[5]))));
     let s = r + r * r2 * p;
-    if k & 1 == 0 { s } else { -s }
+    // `-s` for odd k, without a branch: negation flips the sign bit and
+    // nothing else.
+    f64::from_bits(s.to_bits() ^ ((k as u64 & 1) << 63))
 }
 
 /// An endless plane of one surface with TORCS's roughness, its "segment"

@@ -27,6 +27,9 @@ pub fn ground_effect(ride_height_sum: f64) -> f64 {
 /// Aero forces at body-frame forward speed `vx` and planar speed `speed`,
 /// with the four ride heights summing to `ride_height_sum` and `damage`
 /// raising the drag by damage/10 000.
+// Inlined into the physics step, like its stages (`Car::physics_step`):
+// as a call it passes its arguments and results through memory.
+#[inline(always)]
 pub fn aero_forces(
     p: &CarParams,
     vx: f64,

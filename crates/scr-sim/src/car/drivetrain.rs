@@ -115,6 +115,9 @@ pub struct AxleInput {
 /// Above the locking torques it is a spool; below, both wheels are driven
 /// with a torque bias towards the slower one and their speed ratio is held
 /// within `max slip bias·(1 − T/T_lock)`.
+// Inlined into the physics step, like its stages (`Car::physics_step`):
+// as a call it passes its arguments and results through memory.
+#[inline(always)]
 pub fn rear_differential(
     p: &CarParams,
     gearbox: &Gearbox,

@@ -34,6 +34,8 @@ impl Engine {
     /// SimEngineUpdateTq: the torque for this step from the throttle, and the
     /// fuel it burns. Above the limiter the speed is cut back to the limiter
     /// and the torque is 0 for the step; with an empty tank the engine stops.
+    // Inlined into the physics step (as a call it passes its state through memory).
+    #[inline(always)]
     pub fn update_torque(&mut self, p: &CarParams, accel: f64, fuel: &mut f64, dt: f64) {
         if *fuel <= 0.0 {
             self.omega = 0.0;

@@ -56,7 +56,9 @@ impl Ride {
     /// Returns the tyre loads, and updates `ride_height` to the distance
     /// from each wheel's attachment to the road (what the ground effect
     /// reads). On a smooth road at rest both come back unchanged.
-    #[inline]
+    // Inlined, with `perturbed`, into the physics step: as calls they pass the
+    // four-wheel arrays through memory.
+    #[inline(always)]
     pub fn step(
         &mut self,
         p: &CarParams,
@@ -74,7 +76,7 @@ impl Ride {
     }
 
     /// [`Ride::step`] once the suspension is moving (or the road is rough).
-    #[inline(never)]
+    #[inline(always)]
     fn perturbed(
         &mut self,
         p: &CarParams,

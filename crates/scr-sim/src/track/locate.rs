@@ -39,6 +39,9 @@ pub struct TrackPosition {
 /// TORCS's `RtTrackGlobal2Local` walk (mode MAIN): move to the previous or
 /// next piece until the projection falls inside, never reversing direction.
 /// Returns `(piece, to_start_local, to_right)`.
+// Inlined into each lookup: four per physics step, and the call's cost is a
+// sizeable share of a one-piece walk.
+#[inline(always)]
 pub fn walk(pieces: &[Piece], hint: usize, x: f64, y: f64) -> (usize, f64, f64) {
     let n = pieces.len();
     let mut i = if hint < n { hint } else { hint % n };

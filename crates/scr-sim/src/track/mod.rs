@@ -464,6 +464,8 @@ impl Track {
     }
 
     /// Ground under `(x, y)` starting the search at `hint`; returns the piece for the next call.
+    // Inlined into the ground's `surface_at` (four calls per physics step).
+    #[inline(always)]
     pub fn surface_from(&self, hint: usize, x: f64, y: f64) -> (Surface, usize) {
         // The same walk and arithmetic as `locate_from`, `zone_at` and
         // `height_at`, without the fields the ground does not need.

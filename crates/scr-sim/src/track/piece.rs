@@ -116,7 +116,15 @@ pub struct Piece {
 
 /// Wrap an angle to (−π, π].
 pub fn wrap_pi(a: f64) -> f64 {
-    let mut a = a % (2.0 * PI);
+    // For |a| < 2π the remainder `a % 2π` is `a` itself, bit for bit (the
+    // quotient truncates to 0 and fmod is exact, −0 included), so the call
+    // is skipped there: the software fmod costs about 200 instructions on
+    // the small angles the range finders and localisation wrap every tick.
+    let mut a = if a.abs() < 2.0 * PI {
+        a
+    } else {
+        a % (2.0 * PI)
+    };
     if a > PI {
         a -= 2.0 * PI;
     } else if a <= -PI {
@@ -349,7 +357,7 @@ fn radius(dx: f64, dy: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{Piece, Side, atan2_near_zero};
+    use super::{PI, Piece, Side, atan2_near_zero, wrap_pi};
     use crate::track::Track;
 
     /// Points around every piece of the banked, curvy built-in tracks: on the
@@ -425,6 +433,54 @@ mod tests {
             }
         }
         assert!(banked > 10, "the probes must cover banked pieces");
+    }
+
+    /// `wrap_pi` as it was written before its fmod shortcut.
+    fn wrap_pi_full(a: f64) -> f64 {
+        let mut a = a % (2.0 * PI);
+        if a > PI {
+            a -= 2.0 * PI;
+        } else if a <= -PI {
+            a += 2.0 * PI;
+        }
+        a
+    }
+
+    #[test]
+    fn wrap_pi_shortcut_matches_the_full_remainder_bit_for_bit() {
+        let tau = 2.0 * PI;
+        let mut probes = vec![
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-300,
+            f64::MIN_POSITIVE,
+            PI,
+            -PI,
+            tau,
+            -tau,
+            3.0 * PI,
+            1e6,
+            -1e6,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+        ];
+        for &c in &[PI, -PI, tau, -tau, 0.0] {
+            let mut x = c;
+            for _ in 0..64 {
+                probes.extend([x, x.next_up(), x.next_down()]);
+                x = x.next_up();
+            }
+        }
+        for k in -200_000..200_000 {
+            probes.push(k as f64 * 1.37e-4);
+            probes.push(k as f64 * 3.1e-11);
+        }
+        for a in probes {
+            assert_eq!(wrap_pi(a).to_bits(), wrap_pi_full(a).to_bits(), "{a:e}");
+        }
+        assert!(wrap_pi(f64::NAN).is_nan());
     }
 
     #[test]
