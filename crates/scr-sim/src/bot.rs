@@ -284,7 +284,15 @@ impl Bot {
 
 fn wrap(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    (a + PI).rem_euclid(TAU) - PI
+    let t = a + PI;
+    // In [0, 2π) the Euclidean remainder is `t` itself, bit for bit (`t % 2π`
+    // is exact and non-negative there): the software fmod is skipped.
+    let r = if (0.0..TAU).contains(&t) {
+        t
+    } else {
+        t.rem_euclid(TAU)
+    };
+    r - PI
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -293,4 +301,31 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap;
+    use std::f64::consts::{PI, TAU};
+
+    #[test]
+    fn wrap_shortcut_matches_the_euclidean_remainder_bit_for_bit() {
+        let full = |a: f64| (a + PI).rem_euclid(TAU) - PI;
+        let mut angles = vec![0.0, -0.0, PI, -PI, TAU, -TAU, 1e6, -1e6, f64::MAX];
+        angles.extend([f64::INFINITY, f64::NEG_INFINITY]);
+        for c in [PI, -PI, TAU - PI, 0.0] {
+            let mut x = c;
+            for _ in 0..64 {
+                angles.extend([x, x.next_up(), x.next_down()]);
+                x = x.next_down();
+            }
+        }
+        for k in -200_000..200_000 {
+            angles.push(k as f64 * 1.37e-4);
+        }
+        for a in angles {
+            assert_eq!(wrap(a).to_bits(), full(a).to_bits(), "{a:e}");
+        }
+        assert!(wrap(f64::NAN).is_nan());
+    }
 }

@@ -88,7 +88,10 @@ impl TyreLaw {
     #[inline]
     pub fn normalised_force(&self, slip: f64) -> f64 {
         let pos = slip.clamp(0.0, MAX_SLIP) * (TABLE_INTERVALS as f64 / MAX_SLIP);
-        let i = (pos as usize).min(TABLE_INTERVALS - 1);
+        // `pos` is in [0, TABLE_INTERVALS] or NaN, where the cast through
+        // i64 gives what `pos as usize` gives (NaN: 0) with a shorter
+        // conversion than the unsigned one.
+        let i = (pos as i64 as usize).min(TABLE_INTERVALS - 1);
         let frac = pos - i as f64;
         let (a, b) = (self.table[i], self.table[i + 1]);
         a + (b - a) * frac
@@ -108,6 +111,36 @@ mod tests {
 
     fn trb1() -> TyreLaw {
         TyreLaw::new(20.0, 0.80, 0.7, 0.30, 0.8, 1.6)
+    }
+
+    #[test]
+    fn table_index_through_i64_is_the_unsigned_cast_bit_for_bit() {
+        let t = trb1();
+        // The lookup as it was written with `pos as usize`.
+        let full = |slip: f64| {
+            let pos = slip.clamp(0.0, MAX_SLIP) * (TABLE_INTERVALS as f64 / MAX_SLIP);
+            let i = (pos as usize).min(TABLE_INTERVALS - 1);
+            let frac = pos - i as f64;
+            let (a, b) = (t.table[i], t.table[i + 1]);
+            a + (b - a) * frac
+        };
+        let mut slips = vec![0.0, -0.0, -1.0, MAX_SLIP, 2.0 * MAX_SLIP, 1e300, -1e300];
+        slips.extend([
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+        ]);
+        for k in 0..=200_000 {
+            slips.push(k as f64 * 1.1e-5);
+        }
+        for i in 0..=TABLE_INTERVALS {
+            let at = MAX_SLIP * i as f64 / TABLE_INTERVALS as f64;
+            slips.extend([at, at.next_up(), at.next_down()]);
+        }
+        for s in slips {
+            assert_eq!(t.normalised_force(s).to_bits(), full(s).to_bits(), "{s:e}");
+        }
     }
 
     #[test]
