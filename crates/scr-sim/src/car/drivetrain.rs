@@ -78,6 +78,12 @@ fn sign(x: f64) -> f64 {
 /// `dt_per_inertia` is the step over the spin inertia.
 #[inline]
 pub fn apply_brake(omega: f64, brake_torque: f64, dt_per_inertia: f64) -> f64 {
+    // Without brake torque (most steps) `d` below is a signed zero, neither
+    // test fires and `omega + d` is `omega` itself, bit for bit, for any
+    // omega but a zero one (−0 + +0 is +0), given a finite step/inertia.
+    if brake_torque == 0.0 && omega != 0.0 && dt_per_inertia.is_finite() {
+        return omega;
+    }
     let mut d = -sign(omega) * brake_torque * dt_per_inertia;
     if d * omega < 0.0 && d.abs() > omega.abs() {
         d = -omega;
@@ -241,6 +247,40 @@ mod tests {
         assert_eq!(apply_brake(-1.0, 1e6, k), 0.0);
         let w = apply_brake(100.0, 1200.0, k);
         assert!((w - 98.0).abs() < 1e-9);
+    }
+
+    /// `apply_brake` as it was written before its no-brake shortcut.
+    fn apply_brake_full(omega: f64, brake_torque: f64, dt_per_inertia: f64) -> f64 {
+        let mut d = -sign(omega) * brake_torque * dt_per_inertia;
+        if d * omega < 0.0 && d.abs() > omega.abs() {
+            d = -omega;
+        }
+        if omega == 0.0 && d < 0.0 {
+            d = 0.0;
+        }
+        omega + d
+    }
+
+    #[test]
+    fn the_no_brake_shortcut_matches_the_full_brake_bit_for_bit() {
+        let mut omegas = vec![0.0, -0.0, f64::MIN_POSITIVE, -f64::MIN_POSITIVE, 1e-300];
+        omegas.extend([f64::MAX, -f64::MAX, f64::INFINITY, f64::NEG_INFINITY]);
+        for k in -20_000..20_000 {
+            omegas.push(k as f64 * 0.0173);
+        }
+        let brakes = [0.0, -0.0, 1e-300, 1200.0, 1e6, f64::INFINITY];
+        let ks = [DT / 1.2, DT, 1e-300, 0.0, -0.0, f64::INFINITY, f64::NAN];
+        for &w in &omegas {
+            for &b in &brakes {
+                for &k in &ks {
+                    let (got, want) = (apply_brake(w, b, k), apply_brake_full(w, b, k));
+                    assert!(
+                        got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                        "{w:e} {b:e} {k:e}: {got:e} vs {want:e}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

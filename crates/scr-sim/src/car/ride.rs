@@ -16,7 +16,7 @@
 //! and the loads are the quasi-static ones, bit for bit.
 
 use super::params::CarParams;
-use crate::surface::sine;
+use crate::surface::sine_pair;
 
 /// Largest damper speed TORCS uses, m/s (`SUSP_DAMPER_MAX_VELOCITY`).
 const MAX_DAMPER_SPEED: f64 = 10.0;
@@ -88,7 +88,7 @@ impl Ride {
     ) -> [f64; 4] {
         let s = &p.suspension;
         let b = s.bellcrank;
-        let (sin_pitch, sin_roll) = (sine(self.pitch.0), sine(self.roll.0));
+        let [sin_pitch, sin_roll] = sine_pair([self.pitch.0, self.roll.0]);
         let mut fz = [0.0; 4];
         let mut extra = [0.0; 4];
         for i in 0..4 {
