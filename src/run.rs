@@ -78,8 +78,8 @@ pub struct RunArgs {
     #[arg(long)]
     pub rolling_starts: bool,
     /// Hold each action for this many 20-ms ticks, for every learner and for the
-    /// agent's laps (beyond the thesis, which decides every tick; docs/tasks.md)
-    /// [default: 1].
+    /// agent's laps (the thesis's text decides every tick; docs/tasks.md) [default: the
+    /// task's, 5 for laps, 1 for thesis-text].
     #[arg(long, value_name = "TICKS")]
     pub action_repeat: Option<u32>,
     /// DDPG updates per environment step, for the DDPG stages (beyond the thesis, which
@@ -653,17 +653,35 @@ mod tests {
     fn action_repeat_is_recorded_and_0_refused() {
         let tmp = tempfile::tempdir().unwrap();
         let held: NeatExperiment = RunArgs {
-            action_repeat: Some(5),
+            action_repeat: Some(3),
             ..RunArgs::default()
         }
         .experiment(&tmp.path().join("run"))
         .unwrap();
-        assert_eq!(held.experiment.env.action_repeat, 5);
+        assert_eq!(held.experiment.env.action_repeat, 3);
         assert!(
             toml::to_string(&held)
                 .unwrap()
-                .contains("action_repeat = 5")
+                .contains("action_repeat = 3")
         );
+        let laps: NeatExperiment = RunArgs::default()
+            .experiment(&tmp.path().join("laps"))
+            .unwrap();
+        assert_eq!(laps.experiment.env.action_repeat, 5, "laps holds for 5");
+        let per_tick: NeatExperiment = RunArgs {
+            action_repeat: Some(1),
+            ..RunArgs::default()
+        }
+        .experiment(&tmp.path().join("per-tick"))
+        .unwrap();
+        assert_eq!(per_tick.experiment.env.action_repeat, 1);
+        let text: NeatExperiment = RunArgs {
+            task: Some(TaskPreset::ThesisText),
+            ..RunArgs::default()
+        }
+        .experiment(&tmp.path().join("text"))
+        .unwrap();
+        assert_eq!(text.experiment.env.action_repeat, 1, "the thesis's text");
         let zero = RunArgs {
             action_repeat: Some(0),
             ..RunArgs::default()

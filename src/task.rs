@@ -11,7 +11,8 @@
 //!   per DDPG stage so that long episodes do not multiply the cost. The reward drops the
 //!   `|trackPos|` term, which pays for the centre line only, so racing lines can pay,
 //!   and ends the episode when the car leaves the track, so that stopping never beats
-//!   driving on (`docs/tasks.md` has the measurements).
+//!   driving on. Each action is held for 5 ticks (100 ms), which is what the thesis's
+//!   ~110-s laps in episodes of 1000 actions imply (`docs/tasks.md` has the measurements).
 
 use scr_env::{EnvConfig, Starts};
 
@@ -27,14 +28,18 @@ pub enum TaskPreset {
     #[default]
     ThesisText,
     /// Laps in training: 8000-step episodes, one start in four from the grid, no
-    /// `|trackPos|` penalty, an end on leaving the track, DDPG rewards scaled by 1/100 and capped at a step budget
-    /// per stage, ERL's NEAT stage handing over its fastest lap's genome.
+    /// `|trackPos|` penalty, an end on leaving the track, each action held for 5 ticks,
+    /// DDPG rewards scaled by 1/100 and capped at a step budget per stage, ERL's NEAT
+    /// stage handing over its fastest lap's genome.
     Laps,
 }
 
 /// Steps one episode may last under [`TaskPreset::Laps`]: 160 s, a lap of e-track-2 at
 /// 1.25× the bot's 2:07.6.
 pub const LAP_EPISODE_STEPS: u32 = 8000;
+
+/// Ticks each action is held for under [`TaskPreset::Laps`]: a decision every 100 ms.
+pub const LAP_ACTION_REPEAT: u32 = 5;
 
 impl TaskPreset {
     /// The environment: observation, action mapping, reward, termination.
@@ -50,6 +55,13 @@ impl TaskPreset {
             // −4·v per step made stopping the best a weak agent could do: 1415 of 1560
             // DDPG-stage episodes of a laps ERL run ended "too slow", median 0.5 m driven.
             env.termination.off_track_limit = Some(1.0);
+            // Each action is held for 5 ticks (100 ms). The thesis's DDPG lapped in ~110 s
+            // during training (Figure 18) in episodes of "1000 actions" (§4.2): at least
+            // 5.5 ticks an action, which SCR gives a client slower than its 10-ms answer
+            // timeout (the server re-applies the last action). Per-tick decisions lapped
+            // e-track-2 on DDPG's seed 1 not at all and ERL's on 0 of 5; held, 5 of 5 and
+            // 2 of 5 (docs/tasks.md). `--action-repeat 1` decides every tick again.
+            env.action_repeat = LAP_ACTION_REPEAT;
         }
         env
     }
@@ -156,6 +168,12 @@ mod tests {
         assert_eq!(laps.penalty.track_pos_coefficient, 0.0);
         assert_eq!(laps.termination.off_track_limit, Some(1.0));
         assert_eq!(EnvConfig::thesis().termination.off_track_limit, None);
+        assert_eq!(laps.action_repeat, 5, "a decision every 100 ms");
+        assert_eq!(
+            EnvConfig::thesis().action_repeat,
+            1,
+            "the thesis's every tick"
+        );
         let thesis = EnvConfig::thesis().penalty;
         assert_eq!(
             laps.penalty.out_of_track_coefficient,
