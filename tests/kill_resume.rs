@@ -320,6 +320,8 @@ fn ddpg_restored_after_a_collapse_resumes_to_the_same_run() {
     exp.experiment.episodes = 16;
     laps(&mut exp.experiment);
     exp.experiment.env.termination.max_steps = Some(200);
+    // Seed 10 collapses when it decides every tick (`laps` before held actions).
+    exp.experiment.env.action_repeat = 1;
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
     prepare(&whole, "ddpg", 10, exp.clone());
