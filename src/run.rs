@@ -92,6 +92,12 @@ pub struct RunArgs {
     /// critic that can judge it; docs/tasks.md) [default: 0].
     #[arg(long, value_name = "UPDATES")]
     pub critic_warmup: Option<u64>,
+    /// Hidden layers of new nodes added to the genome ERL hands to DDPG, as widths, e.g.
+    /// 150,300 (the thesis's DDPG actor); their weights into the outputs start at 0, so
+    /// the actor starts as the evolved policy, with DDPG's capacity (beyond the thesis;
+    /// docs/tasks.md) [default: none].
+    #[arg(long, value_name = "WIDTHS", value_delimiter = ',')]
+    pub widen_actor: Option<Vec<usize>>,
     /// Steps an episode may last at most [default: the task's, 8000 for laps, 1000 for
     /// thesis-text].
     #[arg(long, value_name = "STEPS")]
@@ -210,6 +216,13 @@ impl RunArgs {
             given.push((
                 format!("--critic-warmup {updates}"),
                 Setting::CriticWarmup(updates),
+            ));
+        }
+        if let Some(widths) = &self.widen_actor {
+            let shown: Vec<String> = widths.iter().map(usize::to_string).collect();
+            given.push((
+                format!("--widen-actor {}", shown.join(",")),
+                Setting::WidenActor(widths.clone()),
             ));
         }
         if self.rolling_starts {
@@ -751,6 +764,46 @@ mod tests {
             err.contains("--critic-warmup 20000") && err.contains("neat has no DDPG stage"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn the_widening_is_recorded_for_erl_and_refused_where_no_genome_is_handed_over() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let args = RunArgs {
+            widen_actor: Some(vec![150, 300]),
+            ..RunArgs::default()
+        };
+        let erl: ErlExperiment = args.experiment(&run).unwrap();
+        assert_eq!(erl.widen, [150, 300]);
+        let stored = toml::to_string(&erl).unwrap();
+        assert!(stored.contains("widen = [150, 300]"), "{stored}");
+        assert_eq!(toml::from_str::<ErlExperiment>(&stored).unwrap(), erl);
+        let plain: ErlExperiment = RunArgs::default().experiment(&run).unwrap();
+        assert!(
+            plain.widen.is_empty(),
+            "the thesis trains the genome as it is"
+        );
+        assert!(!toml::to_string(&plain).unwrap().contains("widen"));
+        for err in [
+            args.experiment::<DdpgExperiment>(&run).map(drop),
+            args.experiment::<NeatExperiment>(&run).map(drop),
+        ] {
+            let err = format!("{:#}", err.expect_err("refused"));
+            assert!(
+                err.contains("--widen-actor 150,300") && err.contains("is for erl"),
+                "{err}"
+            );
+        }
+        let empty = RunArgs {
+            widen_actor: Some(vec![150, 0]),
+            ..RunArgs::default()
+        };
+        let err = format!(
+            "{:#}",
+            empty.experiment::<ErlExperiment>(&run).expect_err("0")
+        );
+        assert!(err.contains("at least 1 node"), "{err}");
     }
 
     #[test]

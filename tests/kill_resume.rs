@@ -157,6 +157,8 @@ fn agent_file(dir: &Path, file: &Path) -> String {
             let exp: ErlExperiment = config.try_into().unwrap();
             let genome = genome_file::read(&dir.join(files::BEST_GENOME)).unwrap();
             let neat = neat_core::Config::from_str(&exp.neat_ini).unwrap();
+            let genome =
+                erl_bridge::widen(&genome, &neat.genome, &exp.widen, exp.experiment.seed).unwrap();
             let actor =
                 GenomeActor::from_genome(&genome, &neat.genome, exp.convert, &Device::flex())
                     .unwrap();
@@ -307,6 +309,16 @@ fn erl_under_laps_killed_anywhere_resumes_to_the_same_run() {
     let mut exp = erl();
     laps(&mut exp.experiment);
     killed_runs_resume_to_the_whole_run("erl", 7, exp, 6, &[files::GOOD_DDPG]);
+}
+
+/// The widened actor is drawn from the run's seed, so a resumed run rebuilds the actor
+/// its checkpoint's weights belong to.
+#[test]
+fn widened_erl_killed_anywhere_resumes_to_the_same_run() {
+    let mut exp = erl();
+    laps(&mut exp.experiment);
+    exp.widen = vec![8, 4];
+    killed_runs_resume_to_the_whole_run("erl", 7, exp, 5, &[files::ACTOR_TXT]);
 }
 
 /// A laps DDPG run whose returns collapse: the guard restores `good.ddpg` at its third

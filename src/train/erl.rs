@@ -43,6 +43,10 @@ pub struct ErlExperiment {
     pub ddpg: DdpgConfig,
     /// How the genome becomes an actor (absent connections stay zero by default).
     pub convert: ConvertOptions,
+    /// Widths of the hidden layers added to the handed-over genome before conversion
+    /// (`erl_bridge::widen`, beyond the thesis: `--widen-actor`); none by default.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub widen: Vec<usize>,
     /// DDPG episodes between checkpoints.
     pub checkpoint_every: u64,
 }
@@ -65,6 +69,7 @@ impl ErlExperiment {
             generations: 30,
             ddpg: DdpgConfig::thesis().with_seed(seed),
             convert: ConvertOptions::default(),
+            widen: Vec::new(),
             checkpoint_every: 50,
         }
     }
@@ -133,6 +138,10 @@ impl Learner for ErlExperiment {
         Some(&mut self.ddpg)
     }
 
+    fn widen_mut(&mut self) -> Option<&mut Vec<usize>> {
+        Some(&mut self.widen)
+    }
+
     fn set_episodes(&mut self, episodes: u64) -> Result<()> {
         *self = self.clone().with_episodes(episodes)?;
         Ok(())
@@ -168,17 +177,36 @@ pub fn train(
     let neat_done = StageProgress::load(dir, NEAT_STAGE)?
         .context("the NEAT stage finished without writing its progress")?;
     let config = Config::from_str(&exp.neat_ini)?;
-    let actor = GenomeActor::from_genome(&evolved, &config.genome, exp.convert, &Device::flex())
+    // The widening's draws come from the run's seed, so a resumed run rebuilds the same
+    // actor for its checkpoint's weights.
+    let widened = erl_bridge::widen(&evolved, &config.genome, &exp.widen, exp.experiment.seed)
+        .context("cannot widen the evolved genome (--widen-actor)")?;
+    let actor = GenomeActor::from_genome(&widened, &config.genome, exp.convert, &Device::flex())
         .context("cannot convert the evolved genome into an actor")?;
     let layering = &actor.structure().layering;
-    write_atomic(
-        &dir.file(files::ACTOR_TXT),
-        erl_bridge::describe(layering, &evolved).as_bytes(),
-    )?;
-    write_drawing(
-        &dir.file(files::ACTOR_DOT),
-        &erl_bridge::to_dot(layering, &evolved),
-    )?;
+    let mut description = erl_bridge::describe(layering, &widened);
+    if !exp.widen.is_empty() {
+        description.insert_str(
+            0,
+            &format!(
+                "The evolved genome widened by hidden layers of {:?} new nodes, whose \
+                 connections into the outputs start at 0 (--widen-actor); the drawing shows \
+                 the genome as evolved.\n",
+                exp.widen
+            ),
+        );
+    }
+    write_atomic(&dir.file(files::ACTOR_TXT), description.as_bytes())?;
+    // A widened actor has thousands of edges, too many to draw; the evolved genome's
+    // own conversion is the picture that says something.
+    let drawn = if exp.widen.is_empty() {
+        erl_bridge::to_dot(layering, &evolved)
+    } else {
+        let own = GenomeActor::from_genome(&evolved, &config.genome, exp.convert, &Device::flex())
+            .context("cannot convert the evolved genome into an actor")?;
+        erl_bridge::to_dot(&own.structure().layering, &evolved)
+    };
+    write_drawing(&dir.file(files::ACTOR_DOT), &drawn)?;
     let after = After {
         episodes: neat_done.episodes_done,
         wall_clock_s: neat_done.wall_clock_s,

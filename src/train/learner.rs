@@ -83,6 +83,8 @@ pub enum Setting {
     CriticWarmup(u64),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
+    /// `--widen-actor`: hidden layers added to ERL's handed-over genome.
+    WidenActor(Vec<usize>),
     /// `--neat-config`: the NEAT config's INI text (checked to parse).
     NeatIni(String),
     /// `--ddpg-config`: DDPG hyperparameters to change, as `[ddpg]` keys.
@@ -158,6 +160,16 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 Ok(())
             }
             Setting::NeatIni(ini) => self.set_neat_ini(ini),
+            Setting::WidenActor(widths) => {
+                if widths.contains(&0) {
+                    bail!("every layer --widen-actor adds needs at least 1 node");
+                }
+                let name = Self::ALGORITHM.name();
+                *self.widen_mut().with_context(|| {
+                    format!("{name} has no genome to hand to DDPG; --widen-actor is for erl")
+                })? = widths.clone();
+                Ok(())
+            }
             Setting::UpdatesPerStep(updates) => {
                 let changes = toml::Table::from_iter([(
                     "updates_per_step".to_owned(),
@@ -195,6 +207,11 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
 
     /// The DDPG hyperparameters, if the learner has a DDPG stage.
     fn ddpg_mut(&mut self) -> Option<&mut DdpgConfig> {
+        None
+    }
+
+    /// The widths added to the genome a DDPG stage trains, if the learner hands one over.
+    fn widen_mut(&mut self) -> Option<&mut Vec<usize>> {
         None
     }
 

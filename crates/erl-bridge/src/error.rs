@@ -83,4 +83,7 @@ pub enum ConvertError {
         /// The connection.
         key: ConnectionKey,
     },
+    /// A widening ([`crate::widen`]) cannot be made as asked.
+    #[error("cannot widen the genome: {0}")]
+    Widen(String),
 }

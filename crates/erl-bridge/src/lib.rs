@@ -9,6 +9,8 @@
 //!   [`GenomeActor::from_genome`] builds it from a genome and [`GenomeActor::to_genome`]
 //!   writes a trained one back.
 //! * [`f32_error_bound`] bounds how far the f32 actor can be from neat-core's f64 network.
+//! * [`widen`] adds hidden layers of new nodes to a genome without changing its outputs,
+//!   so that DDPG can train an evolved policy with an actor of its own size.
 //! * [`describe`] and [`to_dot`] give the converted structure in words and as Graphviz DOT.
 //! * [`schedule`] runs sequential ERL (the thesis) and iterative ERL over any
 //!   [`ddpg_burn::ContinuousEnv`].
@@ -50,6 +52,8 @@ mod layering;
 mod rounding;
 /// The ERL schedules.
 pub mod schedule;
+/// New hidden layers beside a genome's own, its outputs unchanged.
+mod widen;
 
 pub use actor::{AbsentConnections, FrozenGenomeActor, GenomeActor, Structure};
 pub use convert::{ConvertOptions, clamp_to_config};
@@ -57,6 +61,7 @@ pub use dot::{describe, to_dot};
 pub use error::ConvertError;
 pub use layering::{Layering, ParameterCount, Unit};
 pub use rounding::{Bounded, f32_error_bound};
+pub use widen::widen;
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]
