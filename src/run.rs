@@ -677,24 +677,21 @@ mod tests {
                 .unwrap()
                 .contains("action_repeat = 3")
         );
-        let laps: NeatExperiment = RunArgs::default()
-            .experiment(&tmp.path().join("laps"))
-            .unwrap();
-        assert_eq!(laps.experiment.env.action_repeat, 5, "laps holds for 5");
-        let per_tick: NeatExperiment = RunArgs {
+        let held_for = |args: RunArgs, dir: &str| -> u32 {
+            let exp: NeatExperiment = args.experiment(&tmp.path().join(dir)).unwrap();
+            exp.experiment.env.action_repeat
+        };
+        assert_eq!(held_for(RunArgs::default(), "laps"), 5, "laps holds for 5");
+        let per_tick = RunArgs {
             action_repeat: Some(1),
             ..RunArgs::default()
-        }
-        .experiment(&tmp.path().join("per-tick"))
-        .unwrap();
-        assert_eq!(per_tick.experiment.env.action_repeat, 1);
-        let text: NeatExperiment = RunArgs {
+        };
+        assert_eq!(held_for(per_tick, "per-tick"), 1);
+        let text = RunArgs {
             task: Some(TaskPreset::ThesisText),
             ..RunArgs::default()
-        }
-        .experiment(&tmp.path().join("text"))
-        .unwrap();
-        assert_eq!(text.experiment.env.action_repeat, 1, "the thesis's text");
+        };
+        assert_eq!(held_for(text, "text"), 1, "the thesis's text");
         let zero = RunArgs {
             action_repeat: Some(0),
             ..RunArgs::default()
