@@ -7,30 +7,46 @@ use scr_sim::world::SimConfig;
 
 use crate::drive::bot_race;
 use crate::laptimes::LapResult;
-use crate::policy::Policy;
+use crate::policy::{Held, Policy};
 
 /// The tracks of the thesis's Table 5, training track first.
 pub const THESIS_TRACKS: [&str; 4] = ["e-track-2", "e-track-5", "alpine-1", "forza"];
 
-/// Drives `policy` for one lap from the grid of `track` on the embedded simulator.
+/// Drives `policy` for one lap from the grid of `track` on the embedded simulator, as
+/// it was trained to drive in `trained` ([`lap_env`]).
 pub fn evaluation_lap(
     agent: &str,
     track: &Track,
+    trained: &EnvConfig,
     policy: &mut dyn Policy,
 ) -> Result<LapResult, scr_env::EnvError> {
     let link = SimLink::new(track.clone(), SimConfig::default(), Starts::Configured);
-    lap_on(agent, track.name(), link, policy)
+    lap_on(agent, track.name(), link, trained, policy)
+}
+
+/// The environment of an evaluation lap for an agent trained in `trained`: the thesis's
+/// lap rules (§4.1), with the training's gearbox, since the gearbox is part of how the
+/// agent's pedal moves the car. The training's held actions are the policy's side
+/// ([`Held`]).
+pub fn lap_env(trained: &EnvConfig) -> EnvConfig {
+    EnvConfig {
+        action: trained.action.clone(),
+        ..EnvConfig::evaluation_lap()
+    }
 }
 
 /// Drives `policy` for one lap from the start of whatever `link` drives on (a real
-/// server's own track, named `track` in the result).
+/// server's own track, named `track` in the result), each action held for
+/// `trained.action_repeat` ticks and shifted by `trained`'s gearbox, as in training.
 pub fn lap_on<L: Link>(
     agent: &str,
     track: &str,
     link: L,
+    trained: &EnvConfig,
     policy: &mut dyn Policy,
 ) -> Result<LapResult, scr_env::EnvError> {
-    let mut env = RacingEnv::new(link, EnvConfig::evaluation_lap())?;
+    let mut env = RacingEnv::new(link, lap_env(trained))?;
+    let mut policy = Held::new(policy, trained.action_repeat);
     let mut obs = env.reset(0)?;
     let stats = loop {
         let step = env.step(policy.act(&obs))?;
@@ -82,7 +98,7 @@ mod tests {
     fn a_car_that_only_brakes_does_not_finish_and_says_why() {
         let track = Track::builtin("e-track-5").unwrap();
         let mut parked = |_: &[f32]| [0.0_f32, -1.0_f32];
-        let result = evaluation_lap("parked", &track, &mut parked).unwrap();
+        let result = evaluation_lap("parked", &track, &EnvConfig::thesis(), &mut parked).unwrap();
         assert_eq!(result.lap_time_s, None);
         assert!(result.dnf_reason.is_some());
     }
@@ -99,7 +115,7 @@ mod tests {
                 ((target - obs[9] * 300.0) / 20.0).clamp(-1.0, 1.0),
             ]
         };
-        let result = evaluation_lap("hand", &track, &mut driver).unwrap();
+        let result = evaluation_lap("hand", &track, &EnvConfig::thesis(), &mut driver).unwrap();
         let lap = result.lap_time_s.expect("the controller finishes a lap");
         // Slower than the bot (31.6 s), faster than a crawl; no wall touched.
         assert!(lap > 31.4 && lap < 120.0, "lap {lap}");

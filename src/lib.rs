@@ -6,6 +6,7 @@
 //! - [`run`]: one experiment end to end (the examples and `erl-racing train`).
 //! - [`study`]: many seeds of several learners, aggregated per learner and track.
 //! - [`task`]: the racing task as a named preset (`thesis-text`, `laps`).
+//! - [`gearbox`]: the automatic gearbox the learners drive with (`--gearbox`).
 //! - [`train`]: NEAT, DDPG, ERL and iterative ERL training runs on the racing task.
 //! - [`run_dir`]: a run's directory: config, manifest, log, checkpoints, results.
 //! - [`saved_agent`]: a trained agent read back from its run directory.
@@ -30,6 +31,7 @@ pub mod drive;
 pub mod episode_log;
 pub mod evaluate;
 pub mod fault;
+pub mod gearbox;
 pub mod genome_file;
 pub mod laptimes;
 pub mod link;

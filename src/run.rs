@@ -13,7 +13,6 @@ use crate::evaluate::{THESIS_TRACKS, bot_lap, evaluation_lap, lap_on};
 use crate::laptimes::{self, LapResult};
 use crate::link::LinkSpec;
 use crate::plot::{Curve, learning_curves};
-use crate::policy::Held;
 use crate::progress::TrainingProgress;
 use crate::run_dir::{RunDir, files};
 use crate::saved_agent::{Pick, SavedAgent, driver, run_label, stored_experiment};
@@ -82,6 +81,12 @@ pub struct RunArgs {
     /// task's, 5 for laps, 1 for thesis-text].
     #[arg(long, value_name = "TICKS")]
     pub action_repeat: Option<u32>,
+    /// The automatic gearbox: `championship` (the SCR championship's SimpleDriver, up at
+    /// 5000-7000 rpm) or `limiter` (up just under the limiter, as the reference bot
+    /// shifts; beyond the thesis, which names no shift points; docs/tasks.md), for
+    /// training and for the agent's laps [default: championship].
+    #[arg(long, value_enum, value_name = "GEARBOX")]
+    pub gearbox: Option<crate::gearbox::Gearbox>,
     /// DDPG updates per environment step, for the DDPG stages (beyond the thesis, which
     /// makes one; with --action-repeat K, K keeps its updates per tick; docs/tasks.md)
     /// [default: 1].
@@ -204,6 +209,12 @@ impl RunArgs {
             given.push((
                 format!("--action-repeat {ticks}"),
                 Setting::ActionRepeat(ticks),
+            ));
+        }
+        if let Some(gearbox) = self.gearbox {
+            given.push((
+                format!("--gearbox {}", gearbox.name()),
+                Setting::Gearbox(gearbox),
             ));
         }
         if let Some(updates) = self.updates_per_step {
@@ -389,7 +400,6 @@ pub fn evaluate_run(
 ) -> Result<Vec<LapResult>> {
     let agent = SavedAgent::open_pick(run, pick)?;
     let stored = stored_experiment(run)?;
-    let repeat = stored.env.action_repeat;
     let label = agent.label();
     let driver = driver(run, pick)?;
     let laps: Vec<LapResult> = match link {
@@ -399,14 +409,13 @@ pub fn evaluate_run(
             .map(|spec| {
                 let track = crate::track_source::load(spec)?;
                 let mut policy = agent.policy()?;
-                let mut held = Held::new(policy.as_mut(), repeat);
-                Ok(evaluation_lap(label, &track, &mut held)?)
+                Ok(evaluation_lap(label, &track, &stored.env, policy.as_mut())?)
             })
             .collect::<Result<_>>()?,
         LinkSpec::Udp(host_port) => {
             let udp = UdpLink::connect(crate::link::udp_config(host_port)?)?;
             let mut policy = agent.policy()?;
-            let lap = lap_on(label, track, udp, &mut Held::new(policy.as_mut(), repeat))
+            let lap = lap_on(label, track, udp, &stored.env, policy.as_mut())
                 .with_context(|| format!("evaluation lap against {link}"))?;
             vec![lap]
         }

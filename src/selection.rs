@@ -11,13 +11,14 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use scr_env::EnvConfig;
 use scr_sim::track::Track;
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
 use crate::evaluate::evaluation_lap;
 use crate::laptimes::{LapResult, dnf_spelling, round_cs, round_ms};
-use crate::policy::{Held, Policy};
+use crate::policy::Policy;
 use crate::run_dir::RunDir;
 
 // Every selection lap: episode, lap time (empty when not finished), wall contacts, time
@@ -97,8 +98,8 @@ pub fn finished_laps(dir: &Path) -> Result<Vec<(u64, f64)>> {
         .collect())
 }
 
-/// Drives `policy` for one lap from the grid of `track`, each action held for
-/// `action_repeat` ticks as in training, logs the lap as done after `episode` training
+/// Drives `policy` for one lap from the grid of `track` as it drives in training
+/// (`trained`: its held actions and gearbox, [`evaluation_lap`]), logs the lap as done after `episode` training
 /// episodes, and returns whether it is the fastest finished lap of the run so far. Then
 /// `save_agent` saves the agent that drove it, before the lap is recorded as the best:
 /// `best.toml` never names a lap whose agent is not on disk.
@@ -107,10 +108,10 @@ pub fn selection_lap(
     track: &Track,
     episode: u64,
     policy: &mut dyn Policy,
-    action_repeat: u32,
+    trained: &EnvConfig,
     save_agent: impl FnOnce() -> Result<()>,
 ) -> Result<bool> {
-    let lap = evaluation_lap("selection", track, &mut Held::new(policy, action_repeat))?;
+    let lap = evaluation_lap("selection", track, trained, policy)?;
     crate::fault::before_foreign_write();
     append(dir, episode, &lap)?;
     let Some(lap_time_s) = lap.lap_time_s else {
@@ -180,19 +181,54 @@ mod tests {
         let track = Track::builtin("e-track-5").unwrap();
         assert_eq!(best_lap(dir.path()).unwrap(), None);
 
-        assert!(selection_lap(&dir, &track, 50, &mut driver(0.6), 1, || Ok(())).unwrap());
+        assert!(
+            selection_lap(
+                &dir,
+                &track,
+                50,
+                &mut driver(0.6),
+                &EnvConfig::thesis(),
+                || Ok(())
+            )
+            .unwrap()
+        );
         let first = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(first.episode, 50);
         // Parked: no lap, never the best.
         let mut parked = |_: &[f32]| [0.0_f32, -1.0];
-        assert!(!selection_lap(&dir, &track, 100, &mut parked, 1, || Ok(())).unwrap());
+        assert!(
+            !selection_lap(&dir, &track, 100, &mut parked, &EnvConfig::thesis(), || Ok(
+                ()
+            ))
+            .unwrap()
+        );
         // Faster: the new best.
-        assert!(selection_lap(&dir, &track, 150, &mut driver(1.0), 1, || Ok(())).unwrap());
+        assert!(
+            selection_lap(
+                &dir,
+                &track,
+                150,
+                &mut driver(1.0),
+                &EnvConfig::thesis(),
+                || Ok(())
+            )
+            .unwrap()
+        );
         let best = best_lap(dir.path()).unwrap().unwrap();
         assert_eq!(best.episode, 150);
         assert!(best.lap_time_s < first.lap_time_s, "{best:?} vs {first:?}");
         // Slower again: the best stays.
-        assert!(!selection_lap(&dir, &track, 200, &mut driver(0.6), 1, || Ok(())).unwrap());
+        assert!(
+            !selection_lap(
+                &dir,
+                &track,
+                200,
+                &mut driver(0.6),
+                &EnvConfig::thesis(),
+                || Ok(())
+            )
+            .unwrap()
+        );
         assert_eq!(best_lap(dir.path()).unwrap(), Some(best));
 
         let finished = finished_laps(dir.path()).unwrap();

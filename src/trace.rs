@@ -55,14 +55,17 @@ pub struct LapTrace {
 }
 
 /// Drives `policy` for one lap from the grid of `track` on the embedded simulator, as the
-/// thesis's evaluation does, recording every step.
+/// thesis's evaluation does with the agent's training `trained` (held actions, gearbox:
+/// [`crate::evaluate::lap_env`]), recording every step.
 pub fn record_lap(
     driver: &str,
     track: &Track,
+    trained: &EnvConfig,
     policy: &mut dyn Policy,
 ) -> Result<LapTrace, scr_env::EnvError> {
     let link = SimLink::new(track.clone(), SimConfig::default(), Starts::Configured);
-    let mut env = RacingEnv::new(link, EnvConfig::evaluation_lap())?;
+    let mut env = RacingEnv::new(link, crate::evaluate::lap_env(trained))?;
+    let mut policy = crate::policy::Held::new(policy, trained.action_repeat);
     let mut obs = env.reset(0)?;
     let mut rows = Vec::new();
     loop {
@@ -718,11 +721,9 @@ pub fn record_agent_lap(
         crate::saved_agent::driver(run, pick)?
     );
     let mut policy = agent.policy()?;
-    let repeat = crate::saved_agent::stored_experiment(run)?
-        .env
-        .action_repeat;
-    let mut held = crate::policy::Held::new(policy.as_mut(), repeat);
-    record_lap(&driver, track, &mut held).with_context(|| format!("the lap of {}", run.display()))
+    let trained = crate::saved_agent::stored_experiment(run)?.env;
+    record_lap(&driver, track, &trained, policy.as_mut())
+        .with_context(|| format!("the lap of {}", run.display()))
 }
 
 #[cfg(test)]

@@ -104,7 +104,7 @@ pub fn train(
                 &track,
                 episode,
                 &mut policy,
-                exp.experiment.env.action_repeat,
+                &exp.experiment.env,
                 || {
                     crate::fault::before_foreign_write();
                     Ok(agent.save(dir.file(files::BEST_DDPG), false)?)

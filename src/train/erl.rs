@@ -238,7 +238,7 @@ pub fn train(
             &track,
             episode,
             &mut policy,
-            exp.experiment.env.action_repeat,
+            &exp.experiment.env,
             || {
                 Ok(genome_file::write(
                     &dir.file(files::BEST_TRAINED_GENOME),

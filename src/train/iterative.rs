@@ -334,7 +334,7 @@ pub fn train(
             &track,
             episodes,
             &mut policy,
-            exp.experiment.env.action_repeat,
+            &exp.experiment.env,
             || {
                 Ok(genome_file::write(
                     &dir.file(files::BEST_TRAINED_GENOME),

@@ -77,6 +77,8 @@ pub enum Setting {
     RollingStarts,
     /// `--action-repeat`: ticks each action is held for.
     ActionRepeat(u32),
+    /// `--gearbox`: the automatic gearbox's shift points.
+    Gearbox(crate::gearbox::Gearbox),
     /// `--updates-per-step`: DDPG updates per environment step (the DDPG stages').
     UpdatesPerStep(u32),
     /// `--critic-warmup`: updates that train the critic alone (the DDPG stages').
@@ -152,6 +154,10 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
             Setting::ActionRepeat(0) => bail!("an action is held for at least 1 tick"),
             Setting::ActionRepeat(ticks) => {
                 self.experiment_mut().env.action_repeat = *ticks;
+                Ok(())
+            }
+            Setting::Gearbox(gearbox) => {
+                self.experiment_mut().env.action.gears = gearbox.shifter();
                 Ok(())
             }
             Setting::MaxSteps(0) => bail!("an episode needs at least 1 step"),

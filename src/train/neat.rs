@@ -171,7 +171,7 @@ pub fn train(
                 &track,
                 progress.episodes_done,
                 &mut policy,
-                exp.experiment.env.action_repeat,
+                &exp.experiment.env,
                 || {
                     genome_file::write(&dir.file(files::BEST_LAP_GENOME), genome)?;
                     let dot = neat_core::dot::to_dot(genome, &config.genome, &Default::default());

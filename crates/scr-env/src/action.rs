@@ -30,6 +30,18 @@ impl GearShifter {
         }
     }
 
+    /// Up at 9500, just under the trb1's 9584 limiter, down at 5500: the rule of the
+    /// documented simple driver of `torcs-reference/` (its README), which is where the
+    /// trb1's wheel force is highest for shifts 1–2 to 4–5 and within 0.1 % of it for 5–6.
+    /// After an upshift the engine turns at 6000–8100, after a downshift under 8700, so
+    /// the two thresholds never chase each other.
+    pub fn at_the_limiter() -> Self {
+        Self {
+            up_rpm: [9500.0, 9500.0, 9500.0, 9500.0, 9500.0, 0.0],
+            down_rpm: [0.0, 5500.0, 5500.0, 5500.0, 5500.0, 5500.0],
+        }
+    }
+
     /// The gear to request given the gear and rpm the server reports.
     ///
     /// Neutral or reverse (as during the start countdown, when TORCS reports gear 0)
@@ -118,6 +130,34 @@ mod tests {
         assert_eq!(g.gear(6, 9500.0), 6);
         assert_eq!(g.gear(6, 3400.0), 5);
         assert_eq!(g.gear(1, 0.0), 1);
+    }
+
+    #[test]
+    fn the_limiter_gearbox_never_shifts_back_at_once_on_the_trb1() {
+        // The trb1's gear ratios 1..6 (torcs-reference/car-trb1-parameters.md): the
+        // engine speed after a shift is the speed before it times the ratios' quotient.
+        let ratio = [3.0, 1.9, 1.4, 1.1, 0.9, 0.77];
+        let g = GearShifter::at_the_limiter();
+        for gear in 1..6_usize {
+            let up = g.up_rpm[gear - 1];
+            assert_eq!(g.gear(gear as i32, up), gear as i32 + 1);
+            let after_up = up * ratio[gear] / ratio[gear - 1];
+            assert_eq!(
+                g.gear(gear as i32 + 1, after_up),
+                gear as i32 + 1,
+                "{gear} up"
+            );
+            let down = g.down_rpm[gear];
+            assert_eq!(g.gear(gear as i32 + 1, down), gear as i32);
+            let after_down = down * ratio[gear - 1] / ratio[gear];
+            assert_eq!(
+                g.gear(gear as i32, after_down),
+                gear as i32,
+                "{} down",
+                gear + 1
+            );
+        }
+        assert_eq!(g.gear(6, 9583.0), 6);
     }
 
     #[test]
