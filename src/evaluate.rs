@@ -121,4 +121,34 @@ mod tests {
         assert!(lap > 31.4 && lap < 120.0, "lap {lap}");
         assert_eq!(result.wall_contacts, 0);
     }
+
+    #[test]
+    fn the_lap_is_driven_with_the_gearbox_the_agent_trained_with() {
+        let track = Track::builtin("e-track-5").unwrap();
+        let hand = |obs: &[f32]| {
+            let target = 60.0 + 190.0 * obs[4];
+            [
+                obs[0] * 10.0 - obs[8] * 0.3,
+                ((target - obs[9] * 300.0) / 20.0).clamp(-1.0, 1.0),
+            ]
+        };
+        let lap = |gears: scr_env::GearShifter| {
+            let mut trained = EnvConfig::thesis();
+            trained.action.gears = gears;
+            let mut driver = hand;
+            evaluation_lap("hand", &track, &trained, &mut driver)
+                .unwrap()
+                .lap_time_s
+                .expect("the controller finishes a lap")
+        };
+        let (early, late) = (
+            lap(scr_env::GearShifter::championship()),
+            lap(scr_env::GearShifter::at_the_limiter()),
+        );
+        // 60.3 s and 58.8 s (scr-env's gear_shifter example): the gearbox reached the lap.
+        assert!(
+            late < early - 1.0,
+            "limiter {late} s, championship {early} s"
+        );
+    }
 }

@@ -710,6 +710,34 @@ mod tests {
     }
 
     #[test]
+    fn the_gearbox_is_recorded_for_every_task_and_the_championship_one_is_the_default() {
+        use crate::gearbox::Gearbox;
+        let tmp = tempfile::tempdir().unwrap();
+        for task in [TaskPreset::Laps, TaskPreset::ThesisText] {
+            let shifted = |gearbox: Option<Gearbox>| -> scr_env::GearShifter {
+                let exp: DdpgExperiment = RunArgs {
+                    task: Some(task),
+                    gearbox,
+                    ..RunArgs::default()
+                }
+                .experiment(&tmp.path().join("run"))
+                .unwrap();
+                let back: DdpgExperiment = toml::from_str(&toml::to_string(&exp).unwrap()).unwrap();
+                back.experiment.env.action.gears
+            };
+            assert_eq!(shifted(None), scr_env::GearShifter::championship());
+            assert_eq!(
+                shifted(Some(Gearbox::Championship)),
+                scr_env::GearShifter::championship()
+            );
+            assert_eq!(
+                shifted(Some(Gearbox::Limiter)),
+                scr_env::GearShifter::at_the_limiter()
+            );
+        }
+    }
+
+    #[test]
     fn updates_per_step_is_recorded_for_ddpg_stages_and_0_or_neat_refused() {
         let tmp = tempfile::tempdir().unwrap();
         let run = tmp.path().join("run");
