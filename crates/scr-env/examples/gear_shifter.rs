@@ -1,9 +1,14 @@
 //! What the automatic gearbox's shift points leave of the car: full throttle from the
 //! grid along e-track-2's start straight, and a lap of each thesis track by a fixed
-//! hand-written controller, with each gearbox.
+//! hand-written controller and by the reference bot, with each gearbox.
 //! Run: `cargo run --release -p scr-env --example gear_shifter`.
 use scr_env::{ActionMapping, EnvConfig, GearShifter, RacingEnv, SimLink, Starts};
-use scr_sim::{track::Track, world::SimConfig};
+use scr_proto::SensorFrame;
+use scr_sim::bot::Bot;
+use scr_sim::{
+    track::Track,
+    world::{SimConfig, Simulation},
+};
 
 /// Distances (m from the grid) at which the launch's speed is reported.
 const MARKS_M: [f64; 4] = [100.0, 200.0, 400.0, 600.0];
@@ -67,6 +72,31 @@ fn hand_lap(track: &str, gears: &GearShifter) -> Result<String, Box<dyn std::err
     }
 }
 
+/// The reference bot's lap from the grid of `track`, its gears chosen by `gears`
+/// instead of its own shift rule when `gears` is given.
+fn bot_lap(track: &str, gears: Option<&GearShifter>) -> Result<String, Box<dyn std::error::Error>> {
+    let track = Track::builtin(track)?;
+    let config = SimConfig {
+        laps: Some(1),
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(track.clone(), config);
+    let mut bot = Bot::new(&track);
+    let mut frame = SensorFrame::default();
+    while !sim.is_race_over() && sim.time() < 400.0 {
+        sim.sensors_into(&mut frame);
+        let mut action = bot.drive(&frame);
+        if let Some(gears) = gears {
+            action.gear = gears.gear(frame.gear, frame.rpm);
+        }
+        sim.step(&action);
+    }
+    Ok(sim
+        .lap_times()
+        .first()
+        .map_or("DNF".into(), |t| format!("{t:.2} s")))
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let shifters = [
         ("championship SimpleDriver", GearShifter::championship()),
@@ -88,6 +118,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let laps: Vec<String> = TRACKS
             .iter()
             .map(|t| hand_lap(t, gears))
+            .collect::<Result<_, _>>()?;
+        println!("| {name} | {} |", laps.join(" | "));
+    }
+    println!("\nThe reference bot's lap from the grid:\n");
+    println!("| gearbox | {} |", TRACKS.join(" | "));
+    println!("| --- |{}", " --- |".repeat(TRACKS.len()));
+    let gearboxes = [
+        ("its own (up at 9500, down to under 8800)", None),
+        (
+            "championship SimpleDriver",
+            Some(GearShifter::championship()),
+        ),
+        ("at the limiter", Some(GearShifter::at_the_limiter())),
+    ];
+    for (name, gears) in &gearboxes {
+        let laps: Vec<String> = TRACKS
+            .iter()
+            .map(|t| bot_lap(t, gears.as_ref()))
             .collect::<Result<_, _>>()?;
         println!("| {name} | {} |", laps.join(" | "));
     }
