@@ -99,10 +99,10 @@ pub fn finished_laps(dir: &Path) -> Result<Vec<(u64, f64)>> {
 }
 
 /// Drives `policy` for one lap from the grid of `track` as it drives in training
-/// (`trained`: its held actions and gearbox, [`evaluation_lap`]), logs the lap as done after `episode` training
-/// episodes, and returns whether it is the fastest finished lap of the run so far. Then
-/// `save_agent` saves the agent that drove it, before the lap is recorded as the best:
-/// `best.toml` never names a lap whose agent is not on disk.
+/// (`trained`: its held actions and gearbox, [`evaluation_lap`]), logs the lap as done
+/// after `episode` training episodes, and returns whether it is the fastest finished
+/// lap of the run so far. Then `save_agent` saves the agent that drove it, before the
+/// lap is recorded as the best: `best.toml` never names a lap whose agent is not on disk.
 pub fn selection_lap(
     dir: &RunDir,
     track: &Track,
