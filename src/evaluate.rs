@@ -94,6 +94,16 @@ pub fn bot_lap(track: &Track) -> LapResult {
 mod tests {
     use super::*;
 
+    /// obs: [angle/π, 7 range finders/200 m, trackPos, speedX/300, …]: follow the axis,
+    /// faster when the road ahead is free (scr-env's hand_driver rule).
+    fn hand_driver(obs: &[f32]) -> [f32; 2] {
+        let target = 60.0 + 190.0 * obs[4];
+        [
+            obs[0] * 10.0 - obs[8] * 0.3,
+            ((target - obs[9] * 300.0) / 20.0).clamp(-1.0, 1.0),
+        ]
+    }
+
     #[test]
     fn a_car_that_only_brakes_does_not_finish_and_says_why() {
         let track = Track::builtin("e-track-5").unwrap();
@@ -106,15 +116,7 @@ mod tests {
     #[test]
     fn a_hand_written_controller_laps_the_oval() {
         let track = Track::builtin("e-track-5").unwrap();
-        // obs: [angle/π, 7 range finders/200 m, trackPos, speedX/300, …]: follow the axis,
-        // faster when the road ahead is free (scr-env's hand_driver rule).
-        let mut driver = |obs: &[f32]| {
-            let target = 60.0 + 190.0 * obs[4];
-            [
-                obs[0] * 10.0 - obs[8] * 0.3,
-                ((target - obs[9] * 300.0) / 20.0).clamp(-1.0, 1.0),
-            ]
-        };
+        let mut driver = hand_driver;
         let result = evaluation_lap("hand", &track, &EnvConfig::thesis(), &mut driver).unwrap();
         let lap = result.lap_time_s.expect("the controller finishes a lap");
         // Slower than the bot (31.6 s), faster than a crawl; no wall touched.
@@ -125,17 +127,10 @@ mod tests {
     #[test]
     fn the_lap_is_driven_with_the_gearbox_the_agent_trained_with() {
         let track = Track::builtin("e-track-5").unwrap();
-        let hand = |obs: &[f32]| {
-            let target = 60.0 + 190.0 * obs[4];
-            [
-                obs[0] * 10.0 - obs[8] * 0.3,
-                ((target - obs[9] * 300.0) / 20.0).clamp(-1.0, 1.0),
-            ]
-        };
         let lap = |gears: scr_env::GearShifter| {
             let mut trained = EnvConfig::thesis();
             trained.action.gears = gears;
-            let mut driver = hand;
+            let mut driver = hand_driver;
             evaluation_lap("hand", &track, &trained, &mut driver)
                 .unwrap()
                 .lap_time_s
