@@ -10,8 +10,8 @@ pub enum Gearbox {
     /// The SCR championship's `SimpleDriver`: up at 5000–7000 rpm (52–73 % of the
     /// trb1's limiter), the default of both tasks.
     Championship,
-    /// Up just under the limiter, as the reference bot and TORCS's own automatic
-    /// gearbox for human drivers shift: 100 to 200 km/h in 5.7 s instead of 9.6 s
+    /// Up just under the limiter, as the reference bot and `torcs-reference/`'s documented
+    /// driver shift: 100 to 200 km/h in 5.7 s instead of 9.6 s
     /// (`cargo run --release -p scr-env --example gear_shifter`).
     Limiter,
 }
