@@ -97,6 +97,12 @@ pub struct RunArgs {
     /// critic that can judge it; docs/tasks.md) [default: 0].
     #[arg(long, value_name = "UPDATES")]
     pub critic_warmup: Option<u64>,
+    /// Ticks each DDPG stage may drive per episode of its count: a stage of E episodes
+    /// ends after E × TICKS ticks if its episodes have not ended it (ddpg, erl,
+    /// erl-iterative; docs/tasks.md) [default: the task's, 1060 for laps, no limit for
+    /// thesis-text].
+    #[arg(long, value_name = "TICKS")]
+    pub ddpg_ticks_per_episode: Option<u64>,
     /// Hidden layers of new nodes added to the genome ERL hands to DDPG, as widths, e.g.
     /// 150,300 (the thesis's DDPG actor); their weights into the outputs start at 0, so
     /// the actor starts as the evolved policy, with DDPG's capacity (beyond the thesis;
@@ -227,6 +233,12 @@ impl RunArgs {
             given.push((
                 format!("--critic-warmup {updates}"),
                 Setting::CriticWarmup(updates),
+            ));
+        }
+        if let Some(ticks) = self.ddpg_ticks_per_episode {
+            given.push((
+                format!("--ddpg-ticks-per-episode {ticks}"),
+                Setting::DdpgTicksPerEpisode(ticks),
             ));
         }
         if let Some(widths) = &self.widen_actor {
@@ -798,6 +810,56 @@ mod tests {
             err.contains("--critic-warmup 20000") && err.contains("neat has no DDPG stage"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn the_ddpg_budget_is_recorded_and_runs_that_record_none_keep_theirs() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let laps: DdpgExperiment = RunArgs::default().experiment(&run).unwrap();
+        assert_eq!(laps.experiment.ddpg_step_budget(), Some(2500 * 1060));
+        let stored = toml::to_string(&laps).unwrap();
+        assert!(stored.contains("ddpg_ticks_per_episode = 1060"), "{stored}");
+        // A `laps` run written before the budget was recorded took 530 ticks an episode.
+        let unrecorded = stored.replace("ddpg_ticks_per_episode = 1060\n", "");
+        assert_ne!(unrecorded, stored);
+        let old: DdpgExperiment = toml::from_str(&unrecorded).unwrap();
+        assert_eq!(old.experiment.ddpg_step_budget(), Some(2500 * 530));
+        let text: DdpgExperiment = RunArgs {
+            task: Some(TaskPreset::ThesisText),
+            ..RunArgs::default()
+        }
+        .experiment(&run)
+        .unwrap();
+        assert_eq!(
+            text.experiment.ddpg_step_budget(),
+            None,
+            "the thesis has none"
+        );
+        let args = RunArgs {
+            ddpg_ticks_per_episode: Some(800),
+            ..RunArgs::default()
+        };
+        let erl: ErlExperiment = args.experiment(&run).unwrap();
+        assert_eq!(
+            erl.ddpg_stage(900).experiment.ddpg_step_budget(),
+            Some(1600 * 800)
+        );
+        let neat = args.experiment::<NeatExperiment>(&run).map(drop);
+        let err = format!("{:#}", neat.expect_err("refused"));
+        assert!(
+            err.contains("--ddpg-ticks-per-episode 800") && err.contains("neat has no DDPG stage"),
+            "{err}"
+        );
+        let zero = RunArgs {
+            ddpg_ticks_per_episode: Some(0),
+            ..RunArgs::default()
+        };
+        let err = format!(
+            "{:#}",
+            zero.experiment::<DdpgExperiment>(&run).expect_err("0")
+        );
+        assert!(err.contains("at least 1 tick"), "{err}");
     }
 
     #[test]

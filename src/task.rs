@@ -41,6 +41,13 @@ pub const LAP_EPISODE_STEPS: u32 = 8000;
 /// Ticks each action is held for under [`TaskPreset::Laps`]: a decision every 100 ms.
 pub const LAP_ACTION_REPEAT: u32 = 5;
 
+/// Ticks a DDPG stage may drive per episode of its count under [`TaskPreset::Laps`].
+pub const LAP_DDPG_TICKS_PER_EPISODE: u64 = 1060;
+
+/// The same, for `laps` runs whose `config.toml` records no budget (written before
+/// 2026-12-22): the ticks per episode the `thesis-text` runs took.
+pub const LEGACY_LAP_TICKS_PER_EPISODE: u64 = 530;
+
 impl TaskPreset {
     /// The environment: observation, action mapping, reward, termination.
     pub fn env(self) -> EnvConfig {
@@ -93,15 +100,38 @@ impl TaskPreset {
         }
     }
 
-    /// Environment steps a DDPG stage of `episodes` episodes may take at most (`None`:
-    /// no limit). With episodes of up to 8000 steps, the thesis's episode counts alone
-    /// could cost 10× the steps of its 1000-step episodes; the budget keeps a stage at
-    /// the steps the thesis-text runs took (ERL's 1600 DDPG episodes: 0.5–0.85 M;
-    /// DDPG's 2500: 2.0 M), i.e. 530 steps per episode.
-    pub fn ddpg_step_budget(self, episodes: u64) -> Option<u64> {
+    /// Ticks a DDPG stage may drive per episode of its count (`None`: no limit), for new
+    /// runs. With episodes of up to 8000 steps, the thesis's episode counts alone could
+    /// cost 10× the ticks of its 1000-step episodes, so `laps` caps a stage at a budget:
+    /// 1060 ticks per episode (DDPG's 2500 episodes: 2.65 M ticks; ERL's 1600: 1.70 M),
+    /// twice what the `thesis-text` runs took. At 530 (until 2026-12-22) the fastest
+    /// selection lap of every DDPG run came in its last 10 % and twice the budget laps
+    /// e-track-2 15 % faster at the median (docs/tasks.md); the thesis's own DDPG drove at
+    /// least 3.9 M ticks in its last 700 episodes (Figure 18).
+    pub fn ddpg_ticks_per_episode(self) -> Option<u64> {
         match self {
             TaskPreset::ThesisText => None,
-            TaskPreset::Laps => Some(episodes * 530),
+            TaskPreset::Laps => Some(LAP_DDPG_TICKS_PER_EPISODE),
+        }
+    }
+
+    /// The per-episode budget of runs whose `config.toml` records none: `laps` runs
+    /// written before the budget was recorded took [`LEGACY_LAP_TICKS_PER_EPISODE`].
+    pub fn unrecorded_ticks_per_episode(self) -> Option<u64> {
+        match self {
+            TaskPreset::ThesisText => None,
+            TaskPreset::Laps => Some(LEGACY_LAP_TICKS_PER_EPISODE),
+        }
+    }
+
+    /// Ticks after which a DDPG stage checkpoints (and drives a selection lap) whatever
+    /// its episode count, for a checkpoint every `every` episodes (`None`: by episodes
+    /// only): as many as `every` episodes of the `thesis-text` runs' 530 ticks, so that a
+    /// stage of few long episodes is still selected from and guarded as often as before.
+    pub fn checkpoint_ticks(self, every: u64) -> Option<u64> {
+        match self {
+            TaskPreset::ThesisText => None,
+            TaskPreset::Laps => Some(every * LEGACY_LAP_TICKS_PER_EPISODE),
         }
     }
 
@@ -162,7 +192,9 @@ mod tests {
     fn thesis_text_is_the_thesis_and_laps_holds_a_lap() {
         assert_eq!(TaskPreset::ThesisText.env(), EnvConfig::thesis());
         assert_eq!(TaskPreset::ThesisText.starts(), Starts::Random);
-        assert_eq!(TaskPreset::ThesisText.ddpg_step_budget(1600), None);
+        assert_eq!(TaskPreset::ThesisText.ddpg_ticks_per_episode(), None);
+        assert_eq!(TaskPreset::ThesisText.unrecorded_ticks_per_episode(), None);
+        assert_eq!(TaskPreset::ThesisText.checkpoint_ticks(50), None);
         let laps = TaskPreset::Laps.env();
         assert_eq!(laps.termination.max_steps, Some(8000));
         assert_eq!(laps.penalty.track_pos_coefficient, 0.0);
@@ -183,7 +215,13 @@ mod tests {
             laps.penalty.collision_coefficient,
             thesis.collision_coefficient
         );
-        assert_eq!(TaskPreset::Laps.ddpg_step_budget(1600), Some(848_000));
+        assert_eq!(TaskPreset::Laps.ddpg_ticks_per_episode(), Some(1060));
+        assert_eq!(TaskPreset::Laps.unrecorded_ticks_per_episode(), Some(530));
+        assert_eq!(
+            TaskPreset::Laps.checkpoint_ticks(50),
+            Some(26_500),
+            "checkpoints as often as before the budget doubled"
+        );
     }
 
     #[test]

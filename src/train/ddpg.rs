@@ -169,7 +169,7 @@ pub fn train_actor<A: Actor>(
     let mut guard = guard_after(exp, stage_rows);
     let task = exp.experiment.task;
     let reward_scale = task.reward_scale();
-    let budget = task.ddpg_step_budget(exp.experiment.episodes);
+    let budget = exp.experiment.ddpg_step_budget();
     let mut window: Vec<f64> = Vec::new();
     let mut since_checkpoint = 0_u64;
     let mut env = exp.experiment.make_env()?;
@@ -267,8 +267,8 @@ impl Checkpoints {
         Self {
             every,
             episodes: exp.experiment.episodes,
-            budget: task.ddpg_step_budget(exp.experiment.episodes),
-            every_steps: task.ddpg_step_budget(every),
+            budget: exp.experiment.ddpg_step_budget(),
+            every_steps: task.checkpoint_ticks(every),
         }
     }
 

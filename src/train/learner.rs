@@ -83,6 +83,8 @@ pub enum Setting {
     UpdatesPerStep(u32),
     /// `--critic-warmup`: updates that train the critic alone (the DDPG stages').
     CriticWarmup(u64),
+    /// `--ddpg-ticks-per-episode`: the DDPG stages' step budget per episode.
+    DdpgTicksPerEpisode(u64),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--widen-actor`: hidden layers added to ERL's handed-over genome.
@@ -190,6 +192,16 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                     toml::Value::Integer(updates),
                 )]);
                 self.apply(&Setting::Ddpg(changes))
+            }
+            Setting::DdpgTicksPerEpisode(0) => {
+                bail!("a DDPG stage's budget needs at least 1 tick per episode")
+            }
+            Setting::DdpgTicksPerEpisode(ticks) => {
+                let name = Self::ALGORITHM.name();
+                self.ddpg_mut()
+                    .with_context(|| format!("{name} has no DDPG stage"))?;
+                self.experiment_mut().ddpg_ticks_per_episode = Some(*ticks);
+                Ok(())
             }
             Setting::Ddpg(changes) => {
                 let name = Self::ALGORITHM.name();

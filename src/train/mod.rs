@@ -65,6 +65,11 @@ pub struct Experiment {
     /// there, so that training meets every bend at a lap's speeds.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub rolling_starts: bool,
+    /// Ticks each DDPG stage may drive per episode of its count (`--ddpg-ticks-per-episode`;
+    /// the task's by default, [`TaskPreset::ddpg_ticks_per_episode`]). Absent: no limit,
+    /// or for `laps` runs written before it was recorded, their 530.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ddpg_ticks_per_episode: Option<u64>,
     /// The task: observation, reward, termination (thesis §3.6–3.8, §4.2).
     pub env: EnvConfig,
 }
@@ -93,14 +98,24 @@ impl Experiment {
             torcs: None,
             task,
             rolling_starts: false,
+            ddpg_ticks_per_episode: task.ddpg_ticks_per_episode(),
             env: task.env(),
         }
     }
 
-    /// Switches to the task `task` (its environment with it).
+    /// Switches to the task `task` (its environment and DDPG budget with it).
     pub fn set_task(&mut self, task: TaskPreset) {
         self.task = task;
         self.env = task.env();
+        self.ddpg_ticks_per_episode = task.ddpg_ticks_per_episode();
+    }
+
+    /// Ticks a DDPG stage of this experiment's `episodes` may drive at most (`None`: no
+    /// limit).
+    pub fn ddpg_step_budget(&self) -> Option<u64> {
+        self.ddpg_ticks_per_episode
+            .or(self.task.unrecorded_ticks_per_episode())
+            .map(|ticks| ticks.saturating_mul(self.episodes))
     }
 
     /// A training environment: the embedded simulator with random starts, or the SCR
