@@ -58,7 +58,10 @@ pub struct Manifest {
     pub algorithm: String,
     /// The master seed.
     pub seed: u64,
-    /// `git rev-parse HEAD` of the source tree, or `unknown`.
+    /// The commit the binary that started the run was built from (`git rev-parse HEAD`
+    /// at build time, `-dirty` if tracked files had uncommitted changes), or `unknown`
+    /// for sources without git. Runs written before 2026-12-22 name the checkout's HEAD
+    /// when they started instead.
     pub git_revision: String,
     /// Start of the first session, UTC.
     pub started: String,
@@ -128,7 +131,7 @@ impl RunDir {
         let manifest = Manifest {
             algorithm: algorithm.to_owned(),
             seed,
-            git_revision: git_revision(),
+            git_revision: git_revision().to_owned(),
             started: utc_now(),
             finished: None,
             sessions: 1,
@@ -207,16 +210,9 @@ fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, RunDirError
     })
 }
 
-fn git_revision() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_owned())
-        .unwrap_or_else(|| "unknown".to_owned())
+/// The commit this binary was built from (build.rs).
+pub fn git_revision() -> &'static str {
+    env!("ERL_RACING_GIT_REVISION")
 }
 
 /// What [`Manifest::kernels`] says of this build.
@@ -277,7 +273,7 @@ pub fn format_utc(secs: u64) -> String {
 mod tests {
     use super::*;
 
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
     struct Cfg {
         episodes: u32,
         track: String,
@@ -310,6 +306,31 @@ mod tests {
         assert_eq!(stored, cfg, "resume continues with the stored config");
         assert_eq!(dir.manifest().sessions, 2);
         assert_eq!(dir.manifest().finished, None);
+    }
+
+    #[test]
+    fn the_manifest_names_the_commit_the_binary_was_built_from() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (dir, _) =
+            RunDir::open(tmp.path().join("run"), "neat", 1, Cfg::default(), false).unwrap();
+        assert_eq!(dir.manifest().git_revision, git_revision());
+        // The test binary was built from this checkout, so (build.rs reruns when HEAD
+        // moves) its commit is the checkout's, whatever directory the run is in.
+        let head = std::process::Command::new("git")
+            .args(["rev-parse", "HEAD"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned());
+        match head {
+            Some(head) => {
+                let commit = git_revision().trim_end_matches("-dirty");
+                assert_eq!(commit, head);
+                assert!(commit.len() == 40 && commit.bytes().all(|b| b.is_ascii_hexdigit()));
+            }
+            None => assert_eq!(git_revision(), "unknown"),
+        }
     }
 
     #[test]

@@ -1,0 +1,56 @@
+//! Records the commit this build's sources come from (`ERL_RACING_GIT_REVISION`), so that a
+//! run's `manifest.toml` names the code that trained it, wherever the binary was copied and
+//! whatever the checkout holds by then.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn git(args: &[&str]) -> Option<String> {
+    let out = Command::new("git").args(args).output().ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_owned())
+}
+
+fn main() {
+    let revision = match git(&["rev-parse", "HEAD"]) {
+        Some(head) => {
+            // Uncommitted changes to tracked files: the commit alone does not name the code.
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
+            if dirty { format!("{head}-dirty") } else { head }
+        }
+        // A source tree without git (a crate download): nothing to name.
+        None => "unknown".to_owned(),
+    };
+    println!("cargo:rustc-env=ERL_RACING_GIT_REVISION={revision}");
+    // Build again when the commit moves (a worktree keeps HEAD in its own git dir, the
+    // branches in the common one) or the sources change (dirty or not).
+    for dir in ["--git-dir", "--git-common-dir"] {
+        if let Some(path) = git(&["rev-parse", dir]) {
+            let path = PathBuf::from(path);
+            for file in ["HEAD", "packed-refs", "refs/heads"] {
+                rerun_if_changed(&path.join(file));
+            }
+        }
+    }
+    for source in [
+        "src",
+        "crates",
+        "examples",
+        "tests",
+        "benches",
+        "Cargo.toml",
+        "Cargo.lock",
+    ] {
+        rerun_if_changed(source.as_ref());
+    }
+}
+
+/// Watches `path` if it exists (cargo reruns a build script on every build for a path
+/// that does not).
+fn rerun_if_changed(path: &std::path::Path) {
+    if path.exists() {
+        println!("cargo:rerun-if-changed={}", path.display());
+    }
+}
