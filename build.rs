@@ -13,7 +13,20 @@ fn git(args: &[&str]) -> Option<String> {
 }
 
 fn main() {
-    let revision = match git(&["rev-parse", "HEAD"]) {
+    // Only this package's own repository names its sources: unpacked somewhere else (a
+    // crate download inside another checkout), git would answer for the outer one.
+    let own = std::env::var("CARGO_MANIFEST_DIR").ok().map(PathBuf::from);
+    let top = git(&["rev-parse", "--show-toplevel"]).map(PathBuf::from);
+    let in_own_repository = match (own, top) {
+        (Some(own), Some(top)) => own.canonicalize().ok() == top.canonicalize().ok(),
+        _ => false,
+    };
+    let head = if in_own_repository {
+        git(&["rev-parse", "HEAD"])
+    } else {
+        None
+    };
+    let revision = match head {
         Some(head) => {
             // Uncommitted changes to tracked files: the commit alone does not name the code.
             let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
@@ -26,7 +39,10 @@ fn main() {
     println!("cargo:rustc-env=ERL_RACING_GIT_REVISION={revision}");
     // Build again when the commit moves (a worktree keeps HEAD in its own git dir, the
     // branches in the common one) or the sources change (dirty or not).
-    for dir in ["--git-dir", "--git-common-dir"] {
+    for dir in ["--git-dir", "--git-common-dir"]
+        .into_iter()
+        .filter(|_| in_own_repository)
+    {
         if let Some(path) = git(&["rev-parse", dir]) {
             let path = PathBuf::from(path);
             for file in ["HEAD", "packed-refs", "refs/heads"] {

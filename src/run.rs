@@ -845,6 +845,11 @@ mod tests {
             erl.ddpg_stage(900).experiment.ddpg_step_budget(),
             Some(1600 * 800)
         );
+        let neat: NeatExperiment = RunArgs::default().experiment(&run).unwrap();
+        assert_eq!(
+            neat.experiment.ddpg_ticks_per_episode, None,
+            "no DDPG stage"
+        );
         let neat = args.experiment::<NeatExperiment>(&run).map(drop);
         let err = format!("{:#}", neat.expect_err("refused"));
         assert!(

@@ -243,10 +243,15 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
         self.set_episodes(self.experiment().episodes)
     }
 
-    /// Sets the task preset: its environment, and the NEAT config's `fitness_threshold`
-    /// (the thesis's INI as the task adapts it).
+    /// Sets the task preset: its environment, its DDPG budget (for learners with a DDPG
+    /// stage), and the NEAT config's `fitness_threshold` (the thesis's INI as the task
+    /// adapts it).
     fn set_task(&mut self, task: TaskPreset) {
         self.experiment_mut().set_task(task);
+        if self.ddpg_mut().is_none() {
+            // No DDPG stage, no DDPG budget to record.
+            self.experiment_mut().ddpg_ticks_per_episode = None;
+        }
         let mut thesis = Self::thesis(self.experiment().seed);
         if let (Some(ini), Some(thesis_ini)) = (self.neat_ini_mut(), thesis.neat_ini_mut()) {
             *ini = task.neat_ini(thesis_ini);
