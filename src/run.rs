@@ -331,9 +331,18 @@ impl RunArgs {
         {
             contradicting.push(format!("--seed {seed} (the run's is {})", manifest.seed));
         }
+        // A `laps` run written before the DDPG budget was recorded holds 530 ticks per
+        // episode without saying so: a flag naming that value agrees with it.
+        let mut effective = stored.clone();
+        if effective.ddpg_mut().is_some() {
+            let exp = effective.experiment_mut();
+            exp.ddpg_ticks_per_episode = exp
+                .ddpg_ticks_per_episode
+                .or(exp.task.unrecorded_ticks_per_episode());
+        }
         for (flag, setting) in self.settings()? {
-            let mut changed = stored.clone();
-            if changed.apply(&setting).is_err() || changed != stored {
+            let mut changed = effective.clone();
+            if changed.apply(&setting).is_err() || changed != effective {
                 contradicting.push(flag);
             }
         }
@@ -865,6 +874,29 @@ mod tests {
             zero.experiment::<DdpgExperiment>(&run).expect_err("0")
         );
         assert!(err.contains("at least 1 tick"), "{err}");
+    }
+
+    #[test]
+    fn a_run_that_records_no_budget_resumes_with_its_own_named() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let mut old: DdpgExperiment = RunArgs::default().experiment(&run).unwrap();
+        old.experiment.ddpg_ticks_per_episode = None;
+        RunDir::open(&run, "ddpg", 1, old.clone(), false).unwrap();
+        let resume = |ticks: u64| {
+            RunArgs {
+                resume: true,
+                ddpg_ticks_per_episode: Some(ticks),
+                ..RunArgs::default()
+            }
+            .experiment::<DdpgExperiment>(&run)
+        };
+        assert_eq!(resume(530).unwrap(), old, "the stored config, unchanged");
+        let err = format!("{:#}", resume(1060).expect_err("not the run's budget"));
+        assert!(
+            err.contains("--ddpg-ticks-per-episode 1060") && err.contains("contradicts"),
+            "{err}"
+        );
     }
 
     #[test]
