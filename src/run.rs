@@ -336,9 +336,7 @@ impl RunArgs {
         let mut effective = stored.clone();
         if effective.ddpg_mut().is_some() {
             let exp = effective.experiment_mut();
-            exp.ddpg_ticks_per_episode = exp
-                .ddpg_ticks_per_episode
-                .or(exp.task.unrecorded_ticks_per_episode());
+            exp.ddpg_ticks_per_episode = exp.ddpg_ticks();
         }
         for (flag, setting) in self.settings()? {
             let mut changed = effective.clone();

@@ -110,11 +110,17 @@ impl Experiment {
         self.ddpg_ticks_per_episode = task.ddpg_ticks_per_episode();
     }
 
+    /// Ticks a DDPG stage may drive per episode (`None`: no limit): the recorded value,
+    /// or for a run that records none, its task's of then.
+    pub fn ddpg_ticks(&self) -> Option<u64> {
+        self.ddpg_ticks_per_episode
+            .or(self.task.unrecorded_ticks_per_episode())
+    }
+
     /// Ticks a DDPG stage of this experiment's `episodes` may drive at most (`None`: no
     /// limit).
     pub fn ddpg_step_budget(&self) -> Option<u64> {
-        self.ddpg_ticks_per_episode
-            .or(self.task.unrecorded_ticks_per_episode())
+        self.ddpg_ticks()
             .map(|ticks| ticks.saturating_mul(self.episodes))
     }
 
