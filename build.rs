@@ -5,6 +5,19 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+/// What the build is made of: the files whose changes make a build `-dirty` and build
+/// again.
+const SOURCES: [&str; 8] = [
+    "build.rs",
+    "src",
+    "crates",
+    "examples",
+    "tests",
+    "benches",
+    "Cargo.toml",
+    "Cargo.lock",
+];
+
 fn git(args: &[&str]) -> Option<String> {
     let out = Command::new("git").args(args).output().ok()?;
     out.status
@@ -28,9 +41,11 @@ fn main() {
     };
     let revision = match head {
         Some(head) => {
-            // Uncommitted changes to tracked files: the commit alone does not name the code.
-            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
-                .is_some_and(|s| !s.is_empty());
+            // Uncommitted changes to the sources: the commit alone does not name the code
+            // (docs and results may differ; they are not built).
+            let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+            status.extend(SOURCES);
+            let dirty = git(&status).is_some_and(|s| !s.is_empty());
             if dirty { format!("{head}-dirty") } else { head }
         }
         // A source tree without git (a crate download): nothing to name.
@@ -50,15 +65,7 @@ fn main() {
             }
         }
     }
-    for source in [
-        "src",
-        "crates",
-        "examples",
-        "tests",
-        "benches",
-        "Cargo.toml",
-        "Cargo.lock",
-    ] {
+    for source in SOURCES {
         rerun_if_changed(source.as_ref());
     }
 }

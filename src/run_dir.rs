@@ -59,7 +59,7 @@ pub struct Manifest {
     /// The master seed.
     pub seed: u64,
     /// The commit the binary that started the run was built from (`git rev-parse HEAD`
-    /// at build time, `-dirty` if tracked files had uncommitted changes), or `unknown`
+    /// at build time, `-dirty` if its sources had uncommitted changes), or `unknown`
     /// for sources without git. Runs written before 2026-12-22 name the checkout's HEAD
     /// when they started instead.
     pub git_revision: String,
