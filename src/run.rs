@@ -92,6 +92,12 @@ pub struct RunArgs {
     /// [default: 1].
     #[arg(long, value_name = "N")]
     pub updates_per_step: Option<u32>,
+    /// TD3's update in the DDPG stages: a second critic whose smaller target is taken,
+    /// smoothed target actions, the actor moved every second update (Fujimoto et al.
+    /// 2018, the paper's values; beyond the thesis, whose DDPG has none; docs/ddpg.md)
+    /// [default: off].
+    #[arg(long)]
+    pub td3: bool,
     /// DDPG updates at the start of each DDPG stage that train the critic alone, the actor
     /// held as it started (beyond the thesis; for ERL, the evolved genome waits for a
     /// critic that can judge it; docs/tasks.md) [default: 0].
@@ -228,6 +234,9 @@ impl RunArgs {
                 format!("--updates-per-step {updates}"),
                 Setting::UpdatesPerStep(updates),
             ));
+        }
+        if self.td3 {
+            given.push(("--td3".to_owned(), Setting::Td3));
         }
         if let Some(updates) = self.critic_warmup {
             given.push((
@@ -792,6 +801,48 @@ mod tests {
             "{zero}"
         );
         assert!(refusal(3, true).contains("neat has no DDPG stage"));
+    }
+
+    #[test]
+    fn td3_is_recorded_for_ddpg_stages_checked_and_refused_for_neat() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let args = RunArgs {
+            td3: true,
+            ..RunArgs::default()
+        };
+        let erl: ErlExperiment = args.experiment(&run).unwrap();
+        assert_eq!(erl.ddpg.td3, Some(ddpg_burn::Td3::paper()));
+        let stored = toml::to_string(&erl).unwrap();
+        assert!(
+            stored.contains("[ddpg.td3]") && stored.contains("policy_delay = 2"),
+            "{stored}"
+        );
+        let back: ErlExperiment = toml::from_str(&stored).unwrap();
+        assert_eq!(back, erl);
+        let plain: DdpgExperiment = RunArgs::default().experiment(&run).unwrap();
+        assert_eq!(plain.ddpg.td3, None, "the thesis's DDPG has none");
+        assert!(!toml::to_string(&plain).unwrap().contains("td3"));
+        let neat = args.experiment::<NeatExperiment>(&run).map(drop);
+        let err = format!("{:#}", neat.expect_err("refused"));
+        assert!(
+            err.contains("--td3") && err.contains("neat has no DDPG stage"),
+            "{err}"
+        );
+        let delay = write(
+            tmp.path(),
+            "delay.toml",
+            "[td3]\ntarget_noise = 0.2\ntarget_noise_clip = 0.5\npolicy_delay = 0\n",
+        );
+        let err = RunArgs {
+            ddpg_config: Some(delay),
+            ..RunArgs::default()
+        }
+        .experiment::<DdpgExperiment>(&run)
+        .map(drop)
+        .expect_err("refused");
+        let err = format!("{err:#}");
+        assert!(err.contains("policy_delay = 0"), "{err}");
     }
 
     #[test]

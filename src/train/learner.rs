@@ -83,6 +83,8 @@ pub enum Setting {
     UpdatesPerStep(u32),
     /// `--critic-warmup`: updates that train the critic alone (the DDPG stages').
     CriticWarmup(u64),
+    /// `--td3`: TD3's update with the paper's values (the DDPG stages').
+    Td3,
     /// `--ddpg-ticks-per-episode`: the DDPG stages' step budget per episode.
     DdpgTicksPerEpisode(u64),
     /// `--max-steps`: the episodes' step limit.
@@ -193,6 +195,14 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 )]);
                 self.apply(&Setting::Ddpg(changes))
             }
+            Setting::Td3 => {
+                let name = Self::ALGORITHM.name();
+                let ddpg = self
+                    .ddpg_mut()
+                    .with_context(|| format!("{name} has no DDPG stage"))?;
+                ddpg.td3 = Some(ddpg_burn::Td3::paper());
+                Ok(())
+            }
             Setting::DdpgTicksPerEpisode(0) => {
                 bail!("a DDPG stage's budget needs at least 1 tick per episode")
             }
@@ -211,6 +221,18 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 let changed = overlay(ddpg, changes)?;
                 if changed.updates_per_step == 0 {
                     bail!("a DDPG step makes at least 1 update (updates_per_step = 0)");
+                }
+                if let Some(td3) = &changed.td3 {
+                    if td3.policy_delay == 0 {
+                        bail!("TD3 moves the actor every d-th update, d at least 1 (policy_delay = 0)");
+                    }
+                    if !(td3.target_noise >= 0.0 && td3.target_noise_clip >= 0.0) {
+                        bail!(
+                            "TD3's target noise and its clip are at least 0 (target_noise = {}, target_noise_clip = {})",
+                            td3.target_noise,
+                            td3.target_noise_clip
+                        );
+                    }
                 }
                 *ddpg = changed;
                 Ok(())

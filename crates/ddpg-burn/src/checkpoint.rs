@@ -2,7 +2,8 @@
 //!
 //! A file holds the config, counters, noise state, RNG positions, the four networks
 //! (burn `ModuleRecord`s, which keep parameter ids) and both Adam states (burn
-//! `OptimizerRecord`s, keyed by those ids), and optionally the replay buffer, encoded with
+//! `OptimizerRecord`s, keyed by those ids), optionally the replay buffer, and TD3's second
+//! critic, its target and Adam state when the agent has them, encoded with
 //! postcard. In front of it a 24-byte header: the magic `DDPGCKPT`, the format version
 //! (`u32`), the payload's length (`u64`) and its CRC-32 (`u32`), all little-endian. A file
 //! of another kind, another version, cut short or with a flipped bit is refused with an
@@ -28,6 +29,7 @@ use crate::networks::Actor;
 use crate::noise::OuNoiseState;
 use crate::replay::ReplayBuffer;
 use crate::rng::RngState;
+use crate::td3::TwinCritic;
 
 /// The first bytes of every checkpoint.
 const MAGIC: &[u8; 8] = b"DDPGCKPT";
@@ -36,9 +38,10 @@ const MAGIC: &[u8; 8] = b"DDPGCKPT";
 /// `DdpgConfig::{critic_action, output_init}`; version 3 added the header's length and
 /// checksum (earlier files have no header and are refused as "not a checkpoint"); version
 /// 4 added `DdpgConfig::action_gradient`, version 5 `DdpgConfig::updates_per_step`,
-/// version 6 `DdpgConfig::critic_warmup_updates`. Version 3 to 5 files still load, with
-/// the thesis's values for what they lack (`Plain`, one update per step, no warm-up).
-const VERSION: u32 = 6;
+/// version 6 `DdpgConfig::critic_warmup_updates`, version 7 `DdpgConfig::td3` and the
+/// second critic. Version 3 to 6 files still load, with the thesis's values for what they
+/// lack (`Plain`, one update per step, no warm-up, no TD3).
+const VERSION: u32 = 7;
 
 /// The oldest version [`unframe`] accepts.
 const OLDEST_READABLE: u32 = 3;
@@ -46,9 +49,10 @@ const OLDEST_READABLE: u32 = 3;
 /// Magic, version, payload length and payload CRC-32.
 const HEADER_LEN: usize = 8 + 4 + 8 + 4;
 
-/// What a checkpoint file holds; `C` is the config as its version lays it out.
+/// What a checkpoint file holds; `C` is the config as its version lays it out, `T` the
+/// second critic (version 7 on) or [`Absent`] (versions 3 to 6, which end before it).
 #[derive(Serialize, Deserialize)]
-struct AgentFile<C = DdpgConfig> {
+struct AgentFile<C = DdpgConfig, T = Option<TwinFile>> {
     config: C,
     obs_dim: usize,
     act_dim: usize,
@@ -63,7 +67,21 @@ struct AgentFile<C = DdpgConfig> {
     actor_optim: Vec<u8>,
     critic_optim: Vec<u8>,
     buffer: Option<ReplayBuffer>,
+    twin: T,
 }
+
+/// TD3's second critic as a file holds it.
+#[derive(Serialize, Deserialize)]
+struct TwinFile {
+    critic: Vec<u8>,
+    target_critic: Vec<u8>,
+    critic_optim: Vec<u8>,
+}
+
+/// A field that files before version 7 do not have: postcard writes a unit struct as no
+/// bytes at all, so an older payload decodes with it in the place of the second critic.
+#[derive(Deserialize)]
+struct Absent;
 
 impl<A: Actor> Ddpg<A> {
     /// Write the whole agent to `path` atomically; the replay buffer only if `with_buffer`.
@@ -94,6 +112,17 @@ impl<A: Actor> Ddpg<A> {
             actor_optim: optim(&self.actor_optim.0, "actor optimizer")?,
             critic_optim: optim(&self.critic_optim.0, "critic optimizer")?,
             buffer: with_buffer.then(|| self.buffer.clone()),
+            twin: match &self.twin {
+                Some(twin) => Some(TwinFile {
+                    critic: module(twin.critic.clone().into_record(), "second critic")?,
+                    target_critic: module(
+                        twin.target.clone().into_record(),
+                        "second target critic",
+                    )?,
+                    critic_optim: optim(&twin.optim.0, "second critic optimizer")?,
+                }),
+                None => None,
+            },
         };
         let payload = postcard::to_stdvec(&file).map_err(|e| DdpgError::Format {
             path: path.to_path_buf(),
@@ -113,6 +142,15 @@ impl<A: Actor> Ddpg<A> {
     pub fn load(&mut self, path: impl AsRef<Path>) -> Result<(), DdpgError> {
         let path = path.as_ref();
         let mut file = self.read_file(path)?;
+        // An agent takes the file's config, so it gains or drops TD3's second critic with it.
+        if file.twin.is_some() && self.twin.is_none() {
+            let plain = self.device.clone().inner();
+            let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
+            self.twin = Some(TwinCritic::new(obs, act, &file.config, &plain));
+        }
+        if file.twin.is_none() {
+            self.twin = None;
+        }
         self.install_networks(path, &mut file)?;
         self.noise.set_state(&file.noise);
         self.sampling = file.sampling.restore();
@@ -136,6 +174,18 @@ impl<A: Actor> Ddpg<A> {
     pub fn restore_networks(&mut self, path: impl AsRef<Path>) -> Result<(), DdpgError> {
         let path = path.as_ref();
         let mut file = self.read_file(path)?;
+        if file.twin.is_some() != self.twin.is_some() {
+            let has = |yes: bool| if yes { "has" } else { "has no" };
+            return Err(DdpgError::Format {
+                path: path.to_path_buf(),
+                detail: format!(
+                    "the file {} TD3's second critic and this agent {}; restore networks \
+                     saved by an agent of the same algorithm",
+                    has(file.twin.is_some()),
+                    has(self.twin.is_some())
+                ),
+            });
+        }
         self.install_networks(path, &mut file)?;
         self.last_good = None;
         Ok(())
@@ -153,13 +203,16 @@ impl<A: Actor> Ddpg<A> {
             detail: format!("decoding the agent: {e}"),
         };
         let file: AgentFile = match version {
-            3 => postcard::from_bytes::<AgentFile<ConfigV3>>(payload)
+            3 => postcard::from_bytes::<AgentFile<ConfigV3, Absent>>(payload)
                 .map_err(decoding)?
                 .upgrade(),
-            4 => postcard::from_bytes::<AgentFile<ConfigV4>>(payload)
+            4 => postcard::from_bytes::<AgentFile<ConfigV4, Absent>>(payload)
                 .map_err(decoding)?
                 .upgrade(),
-            5 => postcard::from_bytes::<AgentFile<ConfigV5>>(payload)
+            5 => postcard::from_bytes::<AgentFile<ConfigV5, Absent>>(payload)
+                .map_err(decoding)?
+                .upgrade(),
+            6 => postcard::from_bytes::<AgentFile<ConfigV6, Absent>>(payload)
                 .map_err(decoding)?
                 .upgrade(),
             _ => postcard::from_bytes(payload).map_err(decoding)?,
@@ -214,6 +267,25 @@ impl<A: Actor> Ddpg<A> {
         .map_err(bad)?;
         let actor_optim = load_optim(take(&mut file.actor_optim), "actor optimizer")?;
         let critic_optim = load_optim(take(&mut file.critic_optim), "critic optimizer")?;
+        let twin = match (&self.twin, file.twin.as_mut()) {
+            (Some(twin), Some(saved)) => Some(TwinCritic {
+                critic: load_module(
+                    twin.critic.clone(),
+                    take(&mut saved.critic),
+                    "second critic",
+                )
+                .map_err(bad)?,
+                target: load_module(
+                    twin.target.clone(),
+                    take(&mut saved.target_critic),
+                    "second target critic",
+                )
+                .map_err(bad)?,
+                optim: load_optim(take(&mut saved.critic_optim), "second critic optimizer")?,
+            }),
+            _ => None,
+        };
+        self.twin = twin;
         self.actor_optim = actor_optim;
         self.critic_optim = critic_optim;
         self.actor = actor;
@@ -261,6 +333,13 @@ struct ConfigV5 {
     updates_per_step: u32,
 }
 
+/// [`DdpgConfig`] as version 6 laid it out, before `td3`.
+#[derive(Deserialize)]
+struct ConfigV6 {
+    v5: ConfigV5,
+    critic_warmup_updates: u64,
+}
+
 impl From<ConfigV3> for DdpgConfig {
     fn from(c: ConfigV3) -> Self {
         ConfigV4 {
@@ -282,14 +361,28 @@ impl From<ConfigV4> for DdpgConfig {
 }
 
 impl From<ConfigV5> for DdpgConfig {
+    fn from(v5: ConfigV5) -> Self {
+        ConfigV6 {
+            v5,
+            critic_warmup_updates: 0,
+        }
+        .into()
+    }
+}
+
+impl From<ConfigV6> for DdpgConfig {
     fn from(
-        ConfigV5 {
-            v4: ConfigV4 {
-                v3: c,
-                action_gradient,
-            },
-            updates_per_step,
-        }: ConfigV5,
+        ConfigV6 {
+            v5:
+                ConfigV5 {
+                    v4: ConfigV4 {
+                        v3: c,
+                        action_gradient,
+                    },
+                    updates_per_step,
+                },
+            critic_warmup_updates,
+        }: ConfigV6,
     ) -> Self {
         DdpgConfig {
             hidden: c.hidden,
@@ -310,13 +403,14 @@ impl From<ConfigV5> for DdpgConfig {
             output_init: c.output_init,
             action_gradient,
             updates_per_step,
-            critic_warmup_updates: 0,
+            critic_warmup_updates,
+            td3: None,
         }
     }
 }
 
-impl<C: Into<DdpgConfig>> AgentFile<C> {
-    /// The file with its config brought to today's layout.
+impl<C: Into<DdpgConfig>> AgentFile<C, Absent> {
+    /// The file with its config brought to today's layout, without a second critic.
     fn upgrade(self) -> AgentFile {
         AgentFile {
             config: self.config.into(),
@@ -333,6 +427,7 @@ impl<C: Into<DdpgConfig>> AgentFile<C> {
             actor_optim: self.actor_optim,
             critic_optim: self.critic_optim,
             buffer: self.buffer,
+            twin: None,
         }
     }
 }
@@ -425,8 +520,9 @@ mod tests {
         assert_eq!(unframe(path, &framed).unwrap(), (VERSION, &b"payload"[..]));
     }
 
-    /// The file `saved` writes, as version `version` laid it out: today's payload without
-    /// the config's last fields, whose bytes must be `expected`.
+    /// The file `saved` (an agent without TD3) writes, as version `version` laid it out:
+    /// today's payload without the config's last fields, whose bytes must be `expected`,
+    /// and without the absent second critic at its end (one byte, `None`).
     fn older_file(
         saved: &Ddpg<crate::networks::MlpActor>,
         dir: &Path,
@@ -447,6 +543,7 @@ mod tests {
         );
         let mut old = payload[..cut].to_vec();
         old.extend_from_slice(&payload[end..]);
+        assert_eq!(old.pop(), Some(0), "no second critic");
         let mut framed = frame(&old);
         framed[8..12].copy_from_slice(&version.to_le_bytes());
         let path = dir.join(format!("v{version}.ddpg"));
@@ -455,16 +552,16 @@ mod tests {
     }
 
     #[test]
-    fn version_3_to_5_files_load_with_the_thesis_values_they_lack() {
+    fn version_3_to_6_files_load_with_the_thesis_values_they_lack() {
         let device = burn::tensor::Device::flex();
         let dir = tempfile::tempdir().unwrap();
         let obs = [0.1, -0.2, 0.3];
 
         // Version 3 has neither the action gradient (variant 0, `Plain`), the updates
-        // per step (varint 1) nor the critic's warm-up (varint 0).
+        // per step (varint 1), the critic's warm-up (varint 0) nor TD3 (`None`, 0).
         let config = DdpgConfig::thesis().with_seed(5);
         let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
-        let v3 = older_file(&saved, dir.path(), 3, &[0, 1, 0]);
+        let v3 = older_file(&saved, dir.path(), 3, &[0, 1, 0, 0]);
         let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
         loaded.load(&v3).unwrap();
         assert_eq!(loaded.config(), &config);
@@ -476,7 +573,7 @@ mod tests {
             ..DdpgConfig::thesis().with_seed(6)
         };
         let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
-        let v4 = older_file(&saved, dir.path(), 4, &[1, 0]);
+        let v4 = older_file(&saved, dir.path(), 4, &[1, 0, 0]);
         let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
         loaded.load(&v4).unwrap();
         assert_eq!(loaded.config(), &config);
@@ -489,11 +586,89 @@ mod tests {
             ..DdpgConfig::thesis().with_seed(7)
         };
         let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
-        let v5 = older_file(&saved, dir.path(), 5, &[0]);
+        let v5 = older_file(&saved, dir.path(), 5, &[0, 0]);
         let mut loaded = Ddpg::mlp(3, 1, DdpgConfig::thesis().with_seed(9), &device);
         loaded.load(&v5).unwrap();
         assert_eq!(loaded.config(), &config);
         assert_eq!(loaded.config().critic_warmup_updates, 0);
         assert_eq!(loaded.act(&obs, false), saved.act(&obs, false));
+
+        // Version 6 keeps its warm-up and gets no TD3, even into an agent that had it.
+        let config = DdpgConfig {
+            critic_warmup_updates: 300,
+            ..DdpgConfig::thesis().with_seed(8)
+        };
+        let mut saved = Ddpg::mlp(3, 1, config.clone(), &device);
+        let v6 = older_file(&saved, dir.path(), 6, &[0]);
+        let td3 = DdpgConfig {
+            td3: Some(crate::config::Td3::paper()),
+            ..DdpgConfig::thesis().with_seed(9)
+        };
+        let mut loaded = Ddpg::mlp(3, 1, td3, &device);
+        loaded.load(&v6).unwrap();
+        assert_eq!(loaded.config(), &config);
+        assert!(loaded.twin.is_none(), "a DDPG file makes a DDPG agent");
+        assert_eq!(loaded.act(&obs, false), saved.act(&obs, false));
+    }
+
+    fn filled(config: DdpgConfig) -> Ddpg<crate::networks::MlpActor> {
+        let device = burn::tensor::Device::flex();
+        let mut agent = Ddpg::mlp(2, 1, config, &device);
+        for k in 0..16 {
+            let x = k as f32 / 16.0;
+            agent
+                .observe(&crate::replay::Transition {
+                    obs: &[x, -x],
+                    action: &[x - 0.5],
+                    reward: x,
+                    next_obs: &[-x, x],
+                    terminated: k % 5 == 4,
+                })
+                .unwrap();
+        }
+        agent
+    }
+
+    #[test]
+    fn a_td3_agent_resumes_bit_for_bit_with_its_second_critic() {
+        let config = DdpgConfig {
+            hidden: [8, 8],
+            batch_size: 4,
+            learning_starts: 4,
+            td3: Some(crate::config::Td3::paper()),
+            ..DdpgConfig::thesis().with_seed(3)
+        };
+        let mut agent = filled(config.clone());
+        for _ in 0..5 {
+            agent.update().unwrap();
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("td3.ddpg");
+        agent.save(&path, true).unwrap();
+
+        // Into an agent built without TD3: it becomes the saved TD3 agent.
+        let mut resumed = filled(DdpgConfig {
+            td3: None,
+            ..config.clone()
+        });
+        resumed.load(&path).unwrap();
+        assert_eq!(resumed.config(), &config);
+        use crate::host::parameter_values as flat;
+        let twin = |a: &Ddpg<crate::networks::MlpActor>| {
+            let t = a.twin.as_ref().expect("a second critic");
+            (flat(&t.critic), flat(&t.target))
+        };
+        assert_eq!(twin(&resumed), twin(&agent));
+        for _ in 0..4 {
+            let (a, b) = (agent.update().unwrap(), resumed.update().unwrap());
+            assert_eq!(a, b, "the same losses after resuming");
+        }
+        assert_eq!(flat(resumed.actor()), flat(agent.actor()));
+        assert_eq!(twin(&resumed), twin(&agent), "Adam's state came back too");
+
+        // Networks of a TD3 file do not go into a DDPG agent, and the other way round.
+        let mut plain = filled(DdpgConfig { td3: None, ..config });
+        let err = plain.restore_networks(&path).unwrap_err().to_string();
+        assert!(err.contains("second critic") && err.contains("td3.ddpg"), "{err}");
     }
 }

@@ -63,6 +63,53 @@ pub struct DdpgConfig {
     /// untrained critic's gradient, away from the driving it was handed.
     #[serde(default)]
     pub critic_warmup_updates: u64,
+    /// TD3's changes to the update ([`Td3`]); the thesis's DDPG has none (`None`). Beyond
+    /// the thesis, opt-in.
+    #[serde(default)]
+    pub td3: Option<Td3>,
+}
+
+/// TD3's three changes to DDPG's update (Fujimoto, van Hoof & Meger 2018, "Addressing
+/// Function Approximation Error in Actor-Critic Methods"), named and valued as the paper's.
+///
+/// * clipped double Q: a second critic Q₂ learns beside Q₁, and the critic target takes
+///   the smaller of the two target critics, `y = r + γ(1 − done)·min(Q'₁, Q'₂)(s', ã)`;
+/// * target policy smoothing: `ã = clip(μ'(s') + clip(ε, −c, c), −1, 1)`, ε ~ N(0, σ̃);
+/// * delayed policy updates: the actor and the three targets move on every d-th update
+///   only; the critics on every one.
+///
+/// Exploration stays the config's Ornstein–Uhlenbeck noise (the paper explores with
+/// Gaussian noise), so that TD3 and the thesis's DDPG differ in the update alone.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Td3 {
+    /// σ̃: the standard deviation of the target smoothing noise ε (paper: 0.2).
+    pub target_noise: f32,
+    /// c: ε is clipped to [−c, c] (paper: 0.5).
+    pub target_noise_clip: f32,
+    /// d: updates per update of the actor and the targets (paper: 2).
+    pub policy_delay: u32,
+}
+
+impl Td3 {
+    /// The paper's values (its Table 3): σ̃ = 0.2, c = 0.5, d = 2.
+    pub fn paper() -> Self {
+        Self {
+            target_noise: 0.2,
+            target_noise_clip: 0.5,
+            policy_delay: 2,
+        }
+    }
+
+    /// Whether update number `update` (counted from 0) moves the actor and the targets.
+    pub fn moves_actor(&self, update: u64) -> bool {
+        (update + 1).is_multiple_of(u64::from(self.policy_delay.max(1)))
+    }
+}
+
+impl Default for Td3 {
+    fn default() -> Self {
+        Self::paper()
+    }
 }
 
 /// The thesis's update-to-data ratio, for configs written before the field existed.
@@ -122,6 +169,7 @@ impl DdpgConfig {
             action_gradient: ActionGradient::Plain,
             updates_per_step: 1,
             critic_warmup_updates: 0,
+            td3: None,
         }
     }
 
@@ -151,5 +199,16 @@ mod tests {
         assert_eq!(inverted.scale(0.0, 0.5), 0.5);
         assert_eq!(inverted.scale(0.5, 0.5), 0.25);
         assert_eq!(ActionGradient::Plain.scale(1.0, 0.5), 1.0);
+    }
+
+    #[test]
+    fn td3_moves_the_actor_on_every_dth_update() {
+        let moved: Vec<u64> = (0..7).filter(|&u| Td3::paper().moves_actor(u)).collect();
+        assert_eq!(moved, [1, 3, 5], "d = 2: the second update of each pair");
+        let every = Td3 {
+            policy_delay: 1,
+            ..Td3::paper()
+        };
+        assert!((0..4).all(|u| every.moves_actor(u)), "d = 1 is DDPG's timing");
     }
 }

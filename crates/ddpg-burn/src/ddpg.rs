@@ -8,6 +8,8 @@
 //!    * critic loss `mean (Q(s, a) − y)²`, one Adam step on Q,
 //!    * actor loss `−mean Q(s, μ(s))` through the updated critic, one Adam step on μ,
 //!    * soft update of both targets `θ' ← τθ + (1 − τ)θ'` ([`soft_update`], below);
+//!    * with [`Td3`](crate::Td3) (opt-in): a second critic, the smaller target of the
+//!      two, smoothed target actions, and the actor and targets moved on every d-th update;
 //! 4. guard: a non-finite loss stops the update before it reaches the networks, and
 //!    [`Ddpg::rollback`] restores the last good copy ([`crate::rollback`]).
 //!
@@ -30,6 +32,7 @@ use crate::noise::OuNoise;
 use crate::replay::{Batch, ReplayBuffer, Transition};
 use crate::rng::{seeded, stream};
 use crate::rollback::{Snapshot, first_non_finite};
+use crate::td3::{TwinCritic, smoothed};
 
 /// Losses of one update, read back from the device.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,6 +56,8 @@ pub struct Ddpg<A: Actor> {
     pub(crate) target_critic: Critic,
     pub(crate) actor_optim: OptimizerSlot,
     pub(crate) critic_optim: OptimizerSlot,
+    /// TD3's second critic, when `config.td3` is set.
+    pub(crate) twin: Option<TwinCritic>,
     pub(crate) buffer: ReplayBuffer,
     pub(crate) noise: OuNoise,
     /// Draws minibatch indices.
@@ -113,7 +118,12 @@ impl<A: Actor> Ddpg<A> {
             config.ou_steps,
             seeded(config.seed, stream::NOISE),
         );
+        let twin = config
+            .td3
+            .is_some()
+            .then(|| TwinCritic::new(obs_dim, act_dim, &config, &plain));
         Self {
+            twin,
             target_actor: detached_copy(&actor),
             target_critic: detached_copy(&critic),
             actor,
@@ -251,29 +261,40 @@ impl<A: Actor> Ddpg<A> {
         let next_obs = tensor(&b.next_obs, od, &plain);
 
         // Critic: regress Q(s, a) on y = r + γ(1 − done)·Q'(s', μ'(s')).
-        // A truncated episode has done = 0, so it still bootstraps.
-        let next_action = self.target_actor.forward(next_obs.clone());
-        let q_next = self.target_critic.forward(next_obs, next_action);
-        let y = reward + not_done * q_next.mul_scalar(self.config.gamma);
-        let q = self.critic.forward(obs.clone(), action);
-        let critic_loss = (q - y).square().mean();
+        let y = self.critic_target(reward, not_done, next_obs);
+        let q = self.critic.forward(obs.clone(), action.clone());
+        let critic_loss = (q - y.clone()).square().mean();
         let critic_value = self.finite(critic_loss.clone(), "critic loss")?;
+        let twin_loss = match &self.twin {
+            Some(twin) => {
+                let loss = (twin.critic.forward(obs.clone(), action) - y).square().mean();
+                self.finite(loss.clone(), "second critic loss")?;
+                Some(loss)
+            }
+            None => None,
+        };
         let grads = GradientsParams::from_grads(critic_loss.backward(), &self.critic);
         let (optim, lr) = (&mut self.critic_optim.0, self.config.lr_critic);
         in_place(&mut self.critic, |critic| optim.step(lr, critic, grads));
+        if let (Some(twin), Some(loss)) = (&mut self.twin, twin_loss) {
+            let grads = GradientsParams::from_grads(loss.backward(), &twin.critic);
+            let optim = &mut twin.optim.0;
+            in_place(&mut twin.critic, |critic| optim.step(lr, critic, grads));
+        }
 
         // During the critic's warm-up the actor and its target stay as they are; the
-        // actor's objective is still reported, computed off the autodiff graph (a graph
-        // through the actor's parameters that is never differentiated is never freed).
+        // actor's objective is still reported.
         if self.updates < self.config.critic_warmup_updates {
-            let obs = obs.inner();
-            let action = self.actor.valid().forward(obs.clone());
-            let objective = self.critic.valid().forward(obs, action);
-            let actor_value = self.finite(objective.mean().neg(), "actor loss")?;
-            let (critic, tau) = (&self.critic, self.config.tau);
-            in_place(&mut self.target_critic, |target| {
-                soft_update(target, critic, tau)
-            });
+            let actor_value = self.actor_objective(obs)?;
+            self.follow_critics();
+            return self.count_update(critic_value, actor_value);
+        }
+        // TD3's delayed policy updates: between its d-th updates the actor and all three
+        // targets wait.
+        if let Some(td3) = &self.config.td3
+            && !td3.moves_actor(self.updates)
+        {
+            let actor_value = self.actor_objective(obs)?;
             return self.count_update(critic_value, actor_value);
         }
 
@@ -314,14 +335,56 @@ impl<A: Actor> Ddpg<A> {
         });
 
         // Targets follow slowly.
-        let (actor, critic, tau) = (&self.actor, &self.critic, self.config.tau);
+        let (actor, tau) = (&self.actor, self.config.tau);
         in_place(&mut self.target_actor, |target| {
             soft_update(target, actor, tau)
         });
+        self.follow_critics();
+        self.count_update(critic_value, actor_value)
+    }
+
+    /// The critics' regression target `y = r + γ(1 − done)·Q'(s', μ'(s'))`; with TD3,
+    /// `y = r + γ(1 − done)·min(Q'₁, Q'₂)(s', ã)` with the smoothed target action ã. A
+    /// truncated episode has done = 0, so it still bootstraps.
+    fn critic_target(
+        &mut self,
+        reward: Tensor<2>,
+        not_done: Tensor<2>,
+        next_obs: Tensor<2>,
+    ) -> Tensor<2> {
+        let mut next_action = self.target_actor.forward(next_obs.clone());
+        if let Some(td3) = &self.config.td3 {
+            next_action = smoothed(next_action, td3, &mut self.sampling);
+        }
+        let mut q_next = self
+            .target_critic
+            .forward(next_obs.clone(), next_action.clone());
+        if let Some(twin) = &self.twin {
+            q_next = q_next.min_pair(twin.target.forward(next_obs, next_action));
+        }
+        reward + not_done * q_next.mul_scalar(self.config.gamma)
+    }
+
+    /// `−mean Q(s, μ(s))`, computed off the autodiff graph, for updates that leave the
+    /// actor alone (a graph through the actor's parameters that is never differentiated
+    /// is never freed).
+    fn actor_objective(&self, obs: Tensor<2>) -> Result<f32, Divergence> {
+        let obs = obs.inner();
+        let action = self.actor.valid().forward(obs.clone());
+        let objective = self.critic.valid().forward(obs, action);
+        Ok(self.finite(objective.mean().neg(), "actor loss")?)
+    }
+
+    /// The soft update of the target critics (both, with TD3).
+    fn follow_critics(&mut self) {
+        let (critic, tau) = (&self.critic, self.config.tau);
         in_place(&mut self.target_critic, |target| {
             soft_update(target, critic, tau)
         });
-        self.count_update(critic_value, actor_value)
+        if let Some(twin) = &mut self.twin {
+            let online = &twin.critic;
+            in_place(&mut twin.target, |target| soft_update(target, online, tau));
+        }
     }
 
     /// Counts an update made, taking the periodic last-good checkpoint when it is due.
@@ -353,6 +416,7 @@ impl<A: Actor> Ddpg<A> {
             target_critic: self.target_critic.clone(),
             actor_optim: self.actor_optim.clone(),
             critic_optim: self.critic_optim.clone(),
+            twin: self.twin.clone(),
             updates: self.updates,
         });
         Ok(())
@@ -371,6 +435,7 @@ impl<A: Actor> Ddpg<A> {
         self.target_critic = snap.target_critic;
         self.actor_optim = snap.actor_optim;
         self.critic_optim = snap.critic_optim;
+        self.twin = snap.twin;
         self.updates = snap.updates;
         Ok(snap.updates)
     }
@@ -433,11 +498,20 @@ impl<A: Actor> Ddpg<A> {
 
     /// The first non-finite parameter of any network, if any.
     pub fn check_parameters(&self) -> Result<(), Divergence> {
-        let nets: [(&str, Option<f32>); 4] = [
+        let twin = self.twin.as_ref();
+        let nets: [(&str, Option<f32>); 6] = [
             ("actor", first_non_finite(&self.actor)),
             ("critic", first_non_finite(&self.critic)),
             ("target actor", first_non_finite(&self.target_actor)),
             ("target critic", first_non_finite(&self.target_critic)),
+            (
+                "second critic",
+                twin.and_then(|t| first_non_finite(&t.critic)),
+            ),
+            (
+                "second target critic",
+                twin.and_then(|t| first_non_finite(&t.target)),
+            ),
         ];
         for (name, bad) in nets {
             if let Some(value) = bad {
@@ -774,6 +848,133 @@ mod tests {
         assert_eq!(step, last, "the step reports its last update's losses");
         triple.update().unwrap();
         assert_eq!(triple.updates(), 6);
+    }
+
+    fn td3_agent(td3: crate::config::Td3) -> Ddpg<MlpActor> {
+        let mut agent = filled_agent();
+        agent.config.td3 = Some(td3);
+        let plain = agent.device.clone().inner();
+        agent.twin = Some(TwinCritic::new(2, 1, &agent.config, &plain));
+        agent
+    }
+
+    fn values(t: Tensor<2>) -> Vec<f32> {
+        t.into_data().try_into_vec::<f32>().unwrap()
+    }
+
+    #[test]
+    fn td3s_target_takes_the_smaller_target_critic() {
+        let still = crate::config::Td3 {
+            target_noise: 0.0,
+            ..crate::config::Td3::paper()
+        };
+        let mut agent = td3_agent(still);
+        // Q'₂ = 0 everywhere (all weights and biases 0), so y = r + γ(1 − d)·min(Q'₁, 0).
+        struct Zero;
+        impl ModuleMapper for Zero {
+            fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
+                p.map(|t| t.mul_scalar(0.0))
+            }
+        }
+        let twin = agent.twin.as_mut().unwrap();
+        twin.target = twin.target.clone().map(&mut Zero);
+        let plain = agent.device.clone().inner();
+        let column = |v: &[f32], cols| {
+            Tensor::<2>::from_data(TensorData::new(v.to_vec(), [v.len() / cols, cols]), &plain)
+        };
+        let next_obs: Vec<f32> = (0..16).map(|k| (k as f32 * 0.37).sin() * 3.0).collect();
+        let reward = [1.0, -2.0, 0.5, 3.0, 0.0, 1.5, -1.0, 2.0];
+        let not_done = [1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0];
+        let q1 = values(agent.target_critic.forward(
+            column(&next_obs, 2),
+            agent.target_actor.forward(column(&next_obs, 2)),
+        ));
+        assert!(
+            q1.iter().any(|q| *q > 0.0) && q1.iter().any(|q| *q < 0.0),
+            "both signs, so the minimum is tested both ways: {q1:?}"
+        );
+        let y = values(agent.critic_target(
+            column(&reward, 1),
+            column(&not_done, 1),
+            column(&next_obs, 2),
+        ));
+        for k in 0..8 {
+            let want = reward[k] + not_done[k] * 0.99 * q1[k].min(0.0);
+            assert!((y[k] - want).abs() < 1e-5, "row {k}: {} vs {want}", y[k]);
+        }
+        // Without TD3 the same agent's target is DDPG's.
+        agent.config.td3 = None;
+        agent.twin = None;
+        let y = values(agent.critic_target(
+            column(&reward, 1),
+            column(&not_done, 1),
+            column(&next_obs, 2),
+        ));
+        for k in 0..8 {
+            let want = reward[k] + not_done[k] * 0.99 * q1[k];
+            assert!((y[k] - want).abs() < 1e-5, "row {k}: {} vs {want}", y[k]);
+        }
+    }
+
+    #[test]
+    fn td3_moves_both_critics_every_update_and_the_actor_every_second() {
+        let mut agent = td3_agent(crate::config::Td3::paper());
+        let snapshot = |a: &Ddpg<MlpActor>| {
+            let twin = a.twin.as_ref().unwrap();
+            [
+                flat(&a.actor),
+                flat(&a.target_actor),
+                flat(&a.critic),
+                flat(&a.target_critic),
+                flat(&twin.critic),
+                flat(&twin.target),
+            ]
+        };
+        let start = snapshot(&agent);
+        assert_ne!(start[2], start[4], "the two critics start apart");
+        agent.update().unwrap().expect("an update");
+        let first = snapshot(&agent);
+        assert_eq!(first[0], start[0], "the actor waits");
+        assert_eq!(first[1], start[1], "so does its target");
+        assert_eq!(first[3], start[3], "and the target critics");
+        assert_eq!(first[5], start[5]);
+        assert_ne!(first[2], start[2], "the first critic learns");
+        assert_ne!(first[4], start[4], "the second critic learns");
+        agent.update().unwrap().expect("an update");
+        let second = snapshot(&agent);
+        for (k, what) in ["actor", "target actor", "critic", "target critic", "second critic"]
+            .iter()
+            .enumerate()
+            .chain([(5, &"second target critic")])
+        {
+            assert_ne!(second[k], first[k], "the {what} moves on the second update");
+        }
+        // A rollback brings the second critic back with the rest.
+        agent.checkpoint_if_finite().unwrap();
+        let saved = snapshot(&agent);
+        agent.update().unwrap();
+        agent.rollback().unwrap();
+        assert_eq!(snapshot(&agent), saved);
+    }
+
+    #[test]
+    fn ddpg_and_td3_agents_of_one_seed_share_their_first_critic_and_actor() {
+        let config = DdpgConfig {
+            hidden: [8, 8],
+            ..DdpgConfig::thesis().with_seed(4)
+        };
+        let td3 = DdpgConfig {
+            td3: Some(crate::config::Td3::paper()),
+            ..config.clone()
+        };
+        let plain = Ddpg::mlp(2, 1, config, &Device::flex());
+        let td3 = Ddpg::mlp(2, 1, td3, &Device::flex());
+        assert!(plain.twin.is_none());
+        assert_eq!(flat(&plain.actor), flat(&td3.actor));
+        assert_eq!(flat(&plain.critic), flat(&td3.critic));
+        let twin = td3.twin.as_ref().expect("TD3 builds a second critic");
+        assert_ne!(flat(&twin.critic), flat(&td3.critic), "its own weights");
+        assert_eq!(flat(&twin.target), flat(&twin.critic), "its target starts as it");
     }
 
     #[test]

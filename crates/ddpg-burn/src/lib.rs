@@ -45,9 +45,11 @@ mod rng;
 mod rollback;
 /// The environment interface, the training loop and evaluation.
 mod train;
+/// TD3's second critic and target policy smoothing.
+mod td3;
 
 pub use backend::Backend;
-pub use config::{ActionGradient, DdpgConfig, THESIS_TEXT_BATCH_SIZE};
+pub use config::{ActionGradient, DdpgConfig, THESIS_TEXT_BATCH_SIZE, Td3};
 pub use ddpg::{Ddpg, Losses};
 pub use error::{DdpgError, Divergence};
 pub use frozen::{Activation, FrozenActor, FrozenError, FrozenMlp};

@@ -44,4 +44,5 @@ pub(crate) mod stream {
     pub const CRITIC_WEIGHTS: u64 = 4;
     pub const NOISE: u64 = 2;
     pub const SAMPLING: u64 = 3;
+    pub const TWIN_CRITIC_WEIGHTS: u64 = 5;
 }

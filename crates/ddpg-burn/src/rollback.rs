@@ -10,6 +10,7 @@ use burn::tensor::Tensor;
 
 use crate::fused_adam::OptimizerSlot;
 use crate::networks::{Actor, Critic};
+use crate::td3::TwinCritic;
 
 /// An in-memory copy of everything an update changes (burn tensors are immutable
 /// values, so cloning the modules and optimizers is a snapshot).
@@ -21,6 +22,8 @@ pub(crate) struct Snapshot<A: Actor> {
     pub(crate) target_critic: Critic,
     pub(crate) actor_optim: OptimizerSlot,
     pub(crate) critic_optim: OptimizerSlot,
+    /// TD3's second critic, its target and optimizer.
+    pub(crate) twin: Option<TwinCritic>,
     /// Updates done when the copy was taken.
     pub(crate) updates: u64,
 }

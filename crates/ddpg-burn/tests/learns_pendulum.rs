@@ -37,3 +37,27 @@ fn pendulum_return_improves_far_beyond_random() {
     );
     assert!(after > before + 400.0, "before {before}, after {after}");
 }
+
+#[test]
+fn td3_learns_pendulum_too() {
+    let config = DdpgConfig {
+        hidden: [64, 64],
+        batch_size: 64,
+        tau: 0.005,
+        lr_actor: 1e-3,
+        ou_steps: 0,
+        td3: Some(ddpg_burn::Td3::paper()),
+        ..DdpgConfig::thesis().with_seed(3)
+    };
+    let mut agent = Ddpg::mlp(3, 1, config, &Device::flex());
+    let before = mean_eval(&agent);
+    let log = train(&mut agent, &mut Pendulum::new(), 6_000, |_| {}).unwrap();
+    let after = mean_eval(&agent);
+    println!("TD3 mean evaluation return: before {before:.0}, after 6000 steps {after:.0}");
+    assert!(log.divergences.is_empty(), "{:?}", log.divergences);
+    assert!(
+        after > -600.0,
+        "mean evaluation return {after} after 6000 steps"
+    );
+    assert!(after > before + 400.0, "before {before}, after {after}");
+}
