@@ -829,11 +829,7 @@ mod tests {
             err.contains("--td3") && err.contains("neat has no DDPG stage"),
             "{err}"
         );
-        let delay = write(
-            tmp.path(),
-            "delay.toml",
-            "[td3]\ntarget_noise = 0.2\ntarget_noise_clip = 0.5\npolicy_delay = 0\n",
-        );
+        let delay = write(tmp.path(), "delay.toml", "[td3]\npolicy_delay = 0\n");
         let err = RunArgs {
             ddpg_config: Some(delay),
             ..RunArgs::default()
@@ -843,6 +839,19 @@ mod tests {
         .expect_err("refused");
         let err = format!("{err:#}");
         assert!(err.contains("policy_delay = 0"), "{err}");
+        // A `[td3]` table names what it changes; the rest are the paper's values.
+        let delay = write(tmp.path(), "delay3.toml", "[td3]\npolicy_delay = 3\n");
+        let three: DdpgExperiment = RunArgs {
+            ddpg_config: Some(delay),
+            ..RunArgs::default()
+        }
+        .experiment(&run)
+        .unwrap();
+        let want = ddpg_burn::Td3 {
+            policy_delay: 3,
+            ..ddpg_burn::Td3::paper()
+        };
+        assert_eq!(three.ddpg.td3, Some(want));
     }
 
     #[test]

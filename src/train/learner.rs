@@ -224,7 +224,9 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 }
                 if let Some(td3) = &changed.td3 {
                     if td3.policy_delay == 0 {
-                        bail!("TD3 moves the actor every d-th update, d at least 1 (policy_delay = 0)");
+                        bail!(
+                            "TD3 moves the actor every d-th update, d at least 1 (policy_delay = 0)"
+                        );
                     }
                     if !(td3.target_noise >= 0.0 && td3.target_noise_clip >= 0.0) {
                         bail!(
@@ -292,9 +294,15 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
 /// `config` with the keys of `changes` set; a key `DdpgConfig` lacks is refused by name.
 fn overlay(config: &DdpgConfig, changes: &toml::Table) -> Result<DdpgConfig> {
     let mut table = toml::Table::try_from(config)?;
+    // A config writes no key for an optional part it lacks (TD3), so the keys are those
+    // of a config that has every part.
+    let every_part = toml::Table::try_from(DdpgConfig {
+        td3: Some(ddpg_burn::Td3::paper()),
+        ..config.clone()
+    })?;
     for (key, value) in changes {
-        if !table.contains_key(key) {
-            let known: Vec<&str> = table.keys().map(String::as_str).collect();
+        if !every_part.contains_key(key) {
+            let known: Vec<&str> = every_part.keys().map(String::as_str).collect();
             bail!("unknown DDPG key `{key}` (the keys: {})", known.join(", "));
         }
         table.insert(key.clone(), value.clone());

@@ -9,7 +9,7 @@ use burn::optim::{AdamConfig, AdamState, AdaptiveMomentumState, Optimizer};
 use burn::tensor::{Tensor, TensorData};
 use ddpg_burn::{
     Actor, Backend, Ddpg, DdpgConfig, FrozenActor, FusedAdam, MlpActor, THESIS_TEXT_BATCH_SIZE,
-    Transition, seeded,
+    Td3, Transition, seeded,
 };
 use rand::RngExt;
 
@@ -40,10 +40,12 @@ fn median_cpu_us(rounds: usize, calls: usize, mut f: impl FnMut()) -> f64 {
     per_call[rounds / 2]
 }
 
-fn full_agent(backend: Backend) -> Ddpg<MlpActor> {
+/// An agent with a full buffer of random transitions; with TD3's update if `td3`.
+fn full_agent(backend: Backend, td3: bool) -> Ddpg<MlpActor> {
     let config = DdpgConfig {
         batch_size: THESIS_TEXT_BATCH_SIZE,
         checkpoint_every: 0,
+        td3: td3.then(Td3::paper),
         ..DdpgConfig::thesis()
     };
     let mut agent = Ddpg::mlp(OBS, ACT, config, &backend.device());
@@ -68,7 +70,7 @@ Per-call CPU time (not wall time, from /proc/thread-self/schedstat; Linux only) 
 acting and of one DDPG update with the thesis's networks, per backend.
 
 usage: cargo run -p ddpg-burn --release --example ddpg_cpu_time [--features ndarray] [-- update]
-  update   time the update alone over many rounds (for a profiler)";
+  update   time the update alone over many rounds (for a profiler), DDPG's and TD3's";
 
 fn main() {
     if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
@@ -76,12 +78,22 @@ fn main() {
         return;
     }
     if std::env::args().nth(1).as_deref() == Some("update") {
-        let mut agent = full_agent(Backend::Flex);
+        let mut agent = full_agent(Backend::Flex, false);
         // 400 calls a round: the thread's CPU clock ticks in 4 ms steps (10 µs a call).
         let us = median_cpu_us(15, 400, || {
             black_box(agent.update().unwrap());
         });
         println!("update, batch 64, full 100k buffer (flex) | {us:.1}");
+        // TD3 alternates updates with and without the actor's step: an even count of
+        // calls per round keeps every round the same mix.
+        let mut agent = full_agent(Backend::Flex, true);
+        let td3 = median_cpu_us(15, 400, || {
+            black_box(agent.update().unwrap());
+        });
+        println!(
+            "TD3 update, batch 64, full 100k buffer (flex) | {td3:.1} ({:.2}× DDPG's)",
+            td3 / us
+        );
         return;
     }
     let obs: Vec<f32> = (0..OBS).map(|i| (i as f32 * 0.37).sin()).collect();
@@ -103,7 +115,7 @@ fn main() {
             black_box(agent.act(&obs, false));
         });
         println!("actor batch 1, Ddpg::act ({name}) | {us:.2}");
-        let mut agent = full_agent(backend);
+        let mut agent = full_agent(backend, false);
         let us = median_cpu_us(11, 100, || {
             black_box(agent.update().unwrap());
         });

@@ -143,15 +143,14 @@ impl<A: Actor> Ddpg<A> {
         let path = path.as_ref();
         let mut file = self.read_file(path)?;
         // An agent takes the file's config, so it gains or drops TD3's second critic with it.
-        if file.twin.is_some() && self.twin.is_none() {
-            let plain = self.device.clone().inner();
-            let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
-            self.twin = Some(TwinCritic::new(obs, act, &file.config, &plain));
-        }
-        if file.twin.is_none() {
-            self.twin = None;
-        }
-        self.install_networks(path, &mut file)?;
+        let twin = file.twin.is_some().then(|| {
+            self.twin.clone().unwrap_or_else(|| {
+                let plain = self.device.clone().inner();
+                let (obs, act) = (self.actor.obs_dim(), self.actor.act_dim());
+                TwinCritic::new(obs, act, &file.config, &plain)
+            })
+        });
+        self.install_networks(path, &mut file, twin)?;
         self.noise.set_state(&file.noise);
         self.sampling = file.sampling.restore();
         self.env_steps = file.env_steps;
@@ -186,7 +185,8 @@ impl<A: Actor> Ddpg<A> {
                 ),
             });
         }
-        self.install_networks(path, &mut file)?;
+        let twin = self.twin.clone();
+        self.install_networks(path, &mut file, twin)?;
         self.last_good = None;
         Ok(())
     }
@@ -230,9 +230,15 @@ impl<A: Actor> Ddpg<A> {
         Ok(file)
     }
 
-    /// Loads the networks and optimizer states of `file` (read from `path`); on an error
-    /// the agent is unchanged.
-    fn install_networks(&mut self, path: &Path, file: &mut AgentFile) -> Result<(), DdpgError> {
+    /// Loads the networks and optimizer states of `file` (read from `path`), the second
+    /// critic's into `twin` (a critic of its shape; `None` for a file without one); on an
+    /// error the agent is unchanged.
+    fn install_networks(
+        &mut self,
+        path: &Path,
+        file: &mut AgentFile,
+        twin: Option<TwinCritic>,
+    ) -> Result<(), DdpgError> {
         let bad = |detail: String| DdpgError::Format {
             path: path.to_path_buf(),
             detail,
@@ -267,7 +273,7 @@ impl<A: Actor> Ddpg<A> {
         .map_err(bad)?;
         let actor_optim = load_optim(take(&mut file.actor_optim), "actor optimizer")?;
         let critic_optim = load_optim(take(&mut file.critic_optim), "critic optimizer")?;
-        let twin = match (&self.twin, file.twin.as_mut()) {
+        let twin = match (twin, file.twin.as_mut()) {
             (Some(twin), Some(saved)) => Some(TwinCritic {
                 critic: load_module(
                     twin.critic.clone(),
@@ -375,10 +381,11 @@ impl From<ConfigV6> for DdpgConfig {
         ConfigV6 {
             v5:
                 ConfigV5 {
-                    v4: ConfigV4 {
-                        v3: c,
-                        action_gradient,
-                    },
+                    v4:
+                        ConfigV4 {
+                            v3: c,
+                            action_gradient,
+                        },
                     updates_per_step,
                 },
             critic_warmup_updates,
@@ -667,8 +674,14 @@ mod tests {
         assert_eq!(twin(&resumed), twin(&agent), "Adam's state came back too");
 
         // Networks of a TD3 file do not go into a DDPG agent, and the other way round.
-        let mut plain = filled(DdpgConfig { td3: None, ..config });
+        let mut plain = filled(DdpgConfig {
+            td3: None,
+            ..config
+        });
         let err = plain.restore_networks(&path).unwrap_err().to_string();
-        assert!(err.contains("second critic") && err.contains("td3.ddpg"), "{err}");
+        assert!(
+            err.contains("second critic") && err.contains("td3.ddpg"),
+            "{err}"
+        );
     }
 }

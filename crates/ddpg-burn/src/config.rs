@@ -80,7 +80,11 @@ pub struct DdpgConfig {
 ///
 /// Exploration stays the config's Ornstein–Uhlenbeck noise (the paper explores with
 /// Gaussian noise), so that TD3 and the thesis's DDPG differ in the update alone.
+///
+/// In a config file a `[td3]` table may name only the values it changes; the others are
+/// the paper's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Td3 {
     /// σ̃: the standard deviation of the target smoothing noise ε (paper: 0.2).
     pub target_noise: f32,
@@ -209,6 +213,9 @@ mod tests {
             policy_delay: 1,
             ..Td3::paper()
         };
-        assert!((0..4).all(|u| every.moves_actor(u)), "d = 1 is DDPG's timing");
+        assert!(
+            (0..4).all(|u| every.moves_actor(u)),
+            "d = 1 is DDPG's timing"
+        );
     }
 }

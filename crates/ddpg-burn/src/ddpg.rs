@@ -267,7 +267,9 @@ impl<A: Actor> Ddpg<A> {
         let critic_value = self.finite(critic_loss.clone(), "critic loss")?;
         let twin_loss = match &self.twin {
             Some(twin) => {
-                let loss = (twin.critic.forward(obs.clone(), action) - y).square().mean();
+                let loss = (twin.critic.forward(obs.clone(), action) - y)
+                    .square()
+                    .mean();
                 self.finite(loss.clone(), "second critic loss")?;
                 Some(loss)
             }
@@ -372,7 +374,7 @@ impl<A: Actor> Ddpg<A> {
         let obs = obs.inner();
         let action = self.actor.valid().forward(obs.clone());
         let objective = self.critic.valid().forward(obs, action);
-        Ok(self.finite(objective.mean().neg(), "actor loss")?)
+        self.finite(objective.mean().neg(), "actor loss")
     }
 
     /// The soft update of the target critics (both, with TD3).
@@ -942,10 +944,16 @@ mod tests {
         assert_ne!(first[4], start[4], "the second critic learns");
         agent.update().unwrap().expect("an update");
         let second = snapshot(&agent);
-        for (k, what) in ["actor", "target actor", "critic", "target critic", "second critic"]
-            .iter()
-            .enumerate()
-            .chain([(5, &"second target critic")])
+        for (k, what) in [
+            "actor",
+            "target actor",
+            "critic",
+            "target critic",
+            "second critic",
+        ]
+        .iter()
+        .enumerate()
+        .chain([(5, &"second target critic")])
         {
             assert_ne!(second[k], first[k], "the {what} moves on the second update");
         }
@@ -974,7 +982,11 @@ mod tests {
         assert_eq!(flat(&plain.critic), flat(&td3.critic));
         let twin = td3.twin.as_ref().expect("TD3 builds a second critic");
         assert_ne!(flat(&twin.critic), flat(&td3.critic), "its own weights");
-        assert_eq!(flat(&twin.target), flat(&twin.critic), "its target starts as it");
+        assert_eq!(
+            flat(&twin.target),
+            flat(&twin.critic),
+            "its target starts as it"
+        );
     }
 
     #[test]

@@ -43,10 +43,10 @@ mod replay;
 mod rng;
 /// The last good copy of the networks, for rollback.
 mod rollback;
-/// The environment interface, the training loop and evaluation.
-mod train;
 /// TD3's second critic and target policy smoothing.
 mod td3;
+/// The environment interface, the training loop and evaluation.
+mod train;
 
 pub use backend::Backend;
 pub use config::{ActionGradient, DdpgConfig, THESIS_TEXT_BATCH_SIZE, Td3};

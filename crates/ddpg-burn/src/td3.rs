@@ -84,7 +84,10 @@ mod tests {
         assert!(centre.iter().all(|a| a.abs() <= 0.5 + 1e-6), "{centre:?}");
         assert!(centre.iter().any(|a| *a > 0.49) && centre.iter().any(|a| *a < -0.49));
         let edge: Vec<f32> = out.iter().skip(1).step_by(2).copied().collect();
-        assert!(edge.iter().all(|a| (0.4 - 1e-6..=1.0).contains(a)), "{edge:?}");
+        assert!(
+            edge.iter().all(|a| (0.4 - 1e-6..=1.0).contains(a)),
+            "{edge:?}"
+        );
         assert!(edge.contains(&1.0), "clipped to the action bound");
     }
 
