@@ -196,12 +196,9 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 self.apply(&Setting::Ddpg(changes))
             }
             Setting::Td3 => {
-                let name = Self::ALGORITHM.name();
-                let ddpg = self
-                    .ddpg_mut()
-                    .with_context(|| format!("{name} has no DDPG stage"))?;
-                ddpg.td3 = Some(ddpg_burn::Td3::paper());
-                Ok(())
+                let td3 = toml::Value::try_from(ddpg_burn::Td3::paper())?;
+                let changes = toml::Table::from_iter([("td3".to_owned(), td3)]);
+                self.apply(&Setting::Ddpg(changes))
             }
             Setting::DdpgTicksPerEpisode(0) => {
                 bail!("a DDPG stage's budget needs at least 1 tick per episode")
