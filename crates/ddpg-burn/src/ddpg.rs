@@ -99,17 +99,7 @@ impl<A: Actor> Ddpg<A> {
         let device = plain.clone().autodiff();
         let (obs_dim, act_dim) = (actor.obs_dim(), actor.act_dim());
         let actor = actor.train();
-        let mut critic_rng = seeded(config.seed, stream::CRITIC_WEIGHTS);
-        let critic = Critic::new(
-            obs_dim,
-            act_dim,
-            config.hidden,
-            config.critic_action,
-            config.output_init,
-            &mut critic_rng,
-            &plain,
-        )
-        .train();
+        let critic = fresh_critic(obs_dim, act_dim, &config, stream::CRITIC_WEIGHTS, &plain);
         let noise = OuNoise::new(
             act_dim,
             config.ou_mu,
@@ -526,6 +516,27 @@ impl<A: Actor> Ddpg<A> {
         }
         Ok(())
     }
+}
+
+/// A critic for `config`'s widths, layout and initialisation, drawn from the seeded
+/// `stream`, on the autodiff side of `plain`.
+pub(crate) fn fresh_critic(
+    obs_dim: usize,
+    act_dim: usize,
+    config: &DdpgConfig,
+    stream: u64,
+    plain: &Device,
+) -> Critic {
+    Critic::new(
+        obs_dim,
+        act_dim,
+        config.hidden,
+        config.critic_action,
+        config.output_init,
+        &mut seeded(config.seed, stream),
+        plain,
+    )
+    .train()
 }
 
 /// Replaces `module` by `step(module)`, handing the step the only reference to its tensors.

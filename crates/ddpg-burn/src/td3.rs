@@ -8,9 +8,10 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::config::{DdpgConfig, Td3};
+use crate::ddpg::fresh_critic;
 use crate::fused_adam::{OptimizerSlot, adam};
 use crate::networks::Critic;
-use crate::rng::{seeded, stream};
+use crate::rng::stream;
 
 /// TD3's Q₂: the second critic, its target Q'₂ and its Adam state.
 #[derive(Debug, Clone)]
@@ -26,17 +27,7 @@ impl TwinCritic {
     /// A freshly initialised Q₂ of Q₁'s shape, from its own seeded stream, so that the two
     /// critics start apart (the paper's two independently initialised networks).
     pub(crate) fn new(obs_dim: usize, act_dim: usize, config: &DdpgConfig, plain: &Device) -> Self {
-        let mut rng = seeded(config.seed, stream::TWIN_CRITIC_WEIGHTS);
-        let critic = Critic::new(
-            obs_dim,
-            act_dim,
-            config.hidden,
-            config.critic_action,
-            config.output_init,
-            &mut rng,
-            plain,
-        )
-        .train();
+        let critic = fresh_critic(obs_dim, act_dim, config, stream::TWIN_CRITIC_WEIGHTS, plain);
         Self {
             target: critic.valid(),
             critic,
@@ -63,6 +54,7 @@ pub(crate) fn smoothed(actions: Tensor<2>, td3: &Td3, rng: &mut ChaCha8Rng) -> T
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::seeded;
 
     #[test]
     fn smoothing_noise_is_clipped_and_the_actions_stay_in_bounds() {
