@@ -13,51 +13,40 @@ fn mean_eval(agent: &Ddpg<ddpg_burn::MlpActor>) -> f32 {
     r.iter().sum::<f32>() / r.len() as f32
 }
 
-#[test]
-fn pendulum_return_improves_far_beyond_random() {
+/// Trains the test's short run, with TD3's update if `td3`, and checks it learned: no
+/// divergence, above −600 after 6000 steps and at least 400 better than untrained.
+fn learns(td3: Option<ddpg_burn::Td3>, name: &str) -> ddpg_burn::TrainLog {
     let config = DdpgConfig {
         hidden: [64, 64],
         batch_size: 64,
         tau: 0.005,
         lr_actor: 1e-3,
         ou_steps: 0,
+        td3,
         ..DdpgConfig::thesis().with_seed(3)
     };
     let mut agent = Ddpg::mlp(3, 1, config, &Device::flex());
     let before = mean_eval(&agent);
     let log = train(&mut agent, &mut Pendulum::new(), 6_000, |_| {}).unwrap();
     let after = mean_eval(&agent);
-    println!("mean evaluation return: before {before:.0}, after 6000 steps {after:.0}");
+    println!("{name} mean evaluation return: before {before:.0}, after 6000 steps {after:.0}");
     assert!(log.divergences.is_empty(), "{:?}", log.divergences);
-    assert_eq!(log.episodes.len(), 30);
     // An untrained or random policy scores about −1200 to −1500 here.
     assert!(
         after > -600.0,
-        "mean evaluation return {after} after 6000 steps"
+        "{name}: mean evaluation return {after} after 6000 steps"
     );
-    assert!(after > before + 400.0, "before {before}, after {after}");
+    assert!(after > before + 400.0, "{name}: before {before}, after {after}");
+    log
+}
+
+#[test]
+fn pendulum_return_improves_far_beyond_random() {
+    let log = learns(None, "DDPG");
+    assert_eq!(log.episodes.len(), 30);
 }
 
 #[test]
 fn td3_learns_pendulum_too() {
-    let config = DdpgConfig {
-        hidden: [64, 64],
-        batch_size: 64,
-        tau: 0.005,
-        lr_actor: 1e-3,
-        ou_steps: 0,
-        td3: Some(ddpg_burn::Td3::paper()),
-        ..DdpgConfig::thesis().with_seed(3)
-    };
-    let mut agent = Ddpg::mlp(3, 1, config, &Device::flex());
-    let before = mean_eval(&agent);
-    let log = train(&mut agent, &mut Pendulum::new(), 6_000, |_| {}).unwrap();
-    let after = mean_eval(&agent);
-    println!("TD3 mean evaluation return: before {before:.0}, after 6000 steps {after:.0}");
-    assert!(log.divergences.is_empty(), "{:?}", log.divergences);
-    assert!(
-        after > -600.0,
-        "mean evaluation return {after} after 6000 steps"
-    );
-    assert!(after > before + 400.0, "before {before}, after {after}");
+    learns(Some(ddpg_burn::Td3::paper()), "TD3");
 }
