@@ -36,7 +36,10 @@ fn learns(td3: Option<ddpg_burn::Td3>, name: &str) -> ddpg_burn::TrainLog {
         after > -600.0,
         "{name}: mean evaluation return {after} after 6000 steps"
     );
-    assert!(after > before + 400.0, "{name}: before {before}, after {after}");
+    assert!(
+        after > before + 400.0,
+        "{name}: before {before}, after {after}"
+    );
     log
 }
 
