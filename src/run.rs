@@ -109,6 +109,12 @@ pub struct RunArgs {
     /// thesis-text].
     #[arg(long, value_name = "TICKS")]
     pub ddpg_ticks_per_episode: Option<u64>,
+    /// Episodes the reference bot drives before each DDPG stage, from the task's starts;
+    /// the stage samples their transitions beside its own replay buffer, never
+    /// overwriting them (DDPG from demonstrations; ddpg, erl, erl-iterative; beyond the
+    /// thesis, docs/tasks.md) [default: 0].
+    #[arg(long, value_name = "EPISODES")]
+    pub demonstrations: Option<u64>,
     /// Hidden layers of new nodes added to the genome ERL hands to DDPG, as widths, e.g.
     /// 150,300 (the thesis's DDPG actor); their weights into the outputs start at 0, so
     /// the actor starts as the evolved policy, with DDPG's capacity (beyond the thesis;
@@ -248,6 +254,12 @@ impl RunArgs {
             given.push((
                 format!("--ddpg-ticks-per-episode {ticks}"),
                 Setting::DdpgTicksPerEpisode(ticks),
+            ));
+        }
+        if let Some(episodes) = self.demonstrations {
+            given.push((
+                format!("--demonstrations {episodes}"),
+                Setting::Demonstrations(episodes),
             ));
         }
         if let Some(widths) = &self.widen_actor {
@@ -801,6 +813,34 @@ mod tests {
             "{zero}"
         );
         assert!(refusal(3, true).contains("neat has no DDPG stage"));
+    }
+
+    #[test]
+    fn demonstrations_are_recorded_for_ddpg_stages_and_refused_for_neat() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = tmp.path().join("run");
+        let args = RunArgs {
+            demonstrations: Some(20),
+            ..RunArgs::default()
+        };
+        let erl: ErlExperiment = args.experiment(&run).unwrap();
+        assert_eq!(erl.experiment.demonstrations, 20);
+        let stored = toml::to_string(&erl).unwrap();
+        assert!(stored.contains("demonstrations = 20"), "{stored}");
+        let back: ErlExperiment = toml::from_str(&stored).unwrap();
+        assert_eq!(back, erl);
+        let plain: DdpgExperiment = RunArgs::default().experiment(&run).unwrap();
+        assert_eq!(
+            plain.experiment.demonstrations, 0,
+            "the thesis's DDPG has none"
+        );
+        assert!(!toml::to_string(&plain).unwrap().contains("demonstrations"));
+        let neat = args.experiment::<NeatExperiment>(&run).map(drop);
+        let err = format!("{:#}", neat.expect_err("refused"));
+        assert!(
+            err.contains("--demonstrations") && err.contains("neat has no DDPG stage"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -361,3 +361,24 @@ fn ddpg_with_held_actions_and_more_updates_resumes_to_the_same_run() {
     exp.ddpg.updates_per_step = 2;
     killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 8, &[]);
 }
+
+/// The bot's demonstrations are not in the checkpoint: a resumed stage drives them again
+/// and learns from the same transitions, so it resumes to the run that was not killed,
+/// and that run is not the run without them.
+#[test]
+fn ddpg_with_demonstrations_resumes_to_the_same_run() {
+    let mut exp = ddpg();
+    exp.experiment.demonstrations = 2;
+    let tmp = tempfile::tempdir().unwrap();
+    let (shown, plain) = (tmp.path().join("shown"), tmp.path().join("plain"));
+    prepare(&shown, "ddpg", 6, exp.clone());
+    prepare(&plain, "ddpg", 6, ddpg());
+    assert!(!session(&shown, "ddpg", None));
+    assert!(!session(&plain, "ddpg", None));
+    // These episodes are too short to move the car, so the rows agree; the networks not.
+    assert!(
+        contents(&shown)[files::CHECKPOINT_DDPG] != contents(&plain)[files::CHECKPOINT_DDPG],
+        "the demonstrations change what the agent learns"
+    );
+    killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 8, &[]);
+}

@@ -14,6 +14,7 @@ use crate::run_dir::resume::{check_episodes, check_laps, logged_rows, sync_logs}
 use crate::run_dir::{RunDir, RunDirError, files};
 use crate::selection::selection_lap;
 use crate::train::collapse::{CollapseGuard, Verdict};
+use crate::train::demonstrations::demonstrate;
 use crate::train::learner::{Algorithm, Learner, learner_by_fields};
 use crate::train::{
     DDPG_STAGE as STAGE, Experiment, StageOnDisk, StageProgress, episode_seed, mismatch, record,
@@ -137,6 +138,14 @@ pub fn train_actor<A: Actor>(
     let schedule = Checkpoints::of(exp);
     let repeat = exp.experiment.env.action_repeat;
     let mut progress = resume(dir, &mut agent, after, &schedule, repeat)?;
+    // A saved agent holds no demonstrations: they are driven again on every (re)start.
+    if exp.experiment.demonstrations > 0 && agent.demonstrations().is_empty() {
+        let shown = demonstrate(&exp.experiment, &mut agent)?;
+        eprintln!(
+            "ddpg: learning beside {} transitions of the bot's {} demonstration episodes",
+            shown.transitions, shown.episodes
+        );
+    }
     let done = progress.episodes_done;
     let rows = check_episodes(dir, after.episodes + done, STAGE.progress, true)?;
     let stage_rows = &rows[after.episodes as usize..];

@@ -87,6 +87,8 @@ pub enum Setting {
     Td3,
     /// `--ddpg-ticks-per-episode`: the DDPG stages' step budget per episode.
     DdpgTicksPerEpisode(u64),
+    /// `--demonstrations`: the reference bot's episodes each DDPG stage learns from.
+    Demonstrations(u64),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--widen-actor`: hidden layers added to ERL's handed-over genome.
@@ -208,6 +210,14 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                 self.ddpg_mut()
                     .with_context(|| format!("{name} has no DDPG stage"))?;
                 self.experiment_mut().ddpg_ticks_per_episode = Some(*ticks);
+                Ok(())
+            }
+            Setting::Demonstrations(episodes) => {
+                let name = Self::ALGORITHM.name();
+                self.ddpg_mut().with_context(|| {
+                    format!("{name} has no DDPG stage to learn from demonstrations")
+                })?;
+                self.experiment_mut().demonstrations = *episodes;
                 Ok(())
             }
             Setting::Ddpg(changes) => {

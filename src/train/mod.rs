@@ -12,6 +12,7 @@
 
 pub mod collapse;
 pub mod ddpg;
+pub mod demonstrations;
 pub mod erl;
 pub mod iterative;
 pub mod learner;
@@ -70,8 +71,17 @@ pub struct Experiment {
     /// or for `laps` runs written before it was recorded, their 530.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ddpg_ticks_per_episode: Option<u64>,
+    /// Episodes the reference bot drives before each DDPG stage, its transitions kept
+    /// beside the replay buffer for the stage to learn from (`--demonstrations`, beyond
+    /// the thesis; [`demonstrations`]). 0: none, the thesis's DDPG.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub demonstrations: u64,
     /// The task: observation, reward, termination (thesis §3.6–3.8, §4.2).
     pub env: EnvConfig,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// The thesis's evaluation tracks (its Table 5).
@@ -99,6 +109,7 @@ impl Experiment {
             task,
             rolling_starts: false,
             ddpg_ticks_per_episode: task.ddpg_ticks_per_episode(),
+            demonstrations: 0,
             env: task.env(),
         }
     }

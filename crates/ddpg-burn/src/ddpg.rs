@@ -29,7 +29,7 @@ use crate::fused_adam::{OptimizerSlot, adam};
 use crate::host::{f32_buffer, f32s, f32s_mut};
 use crate::networks::{Actor, Critic, MlpActor};
 use crate::noise::OuNoise;
-use crate::replay::{Batch, ReplayBuffer, Transition};
+use crate::replay::{Batch, ReplayBuffer, Transition, sample_union_into};
 use crate::rng::{seeded, stream};
 use crate::rollback::{Snapshot, first_non_finite};
 use crate::td3::{TwinCritic, smoothed};
@@ -59,6 +59,9 @@ pub struct Ddpg<A: Actor> {
     /// TD3's second critic, when `config.td3` is set.
     pub(crate) twin: Option<TwinCritic>,
     pub(crate) buffer: ReplayBuffer,
+    /// Transitions of another driver, sampled beside the buffer and never overwritten
+    /// ([`Ddpg::demonstrate`]); not part of a saved agent.
+    pub(crate) demonstrations: ReplayBuffer,
     pub(crate) noise: OuNoise,
     /// Draws minibatch indices.
     pub(crate) sampling: ChaCha8Rng,
@@ -122,6 +125,7 @@ impl<A: Actor> Ddpg<A> {
             actor_optim: OptimizerSlot(adam()),
             critic_optim: OptimizerSlot(adam()),
             buffer: ReplayBuffer::new(config.buffer_size, obs_dim, act_dim),
+            demonstrations: ReplayBuffer::new(usize::MAX, obs_dim, act_dim),
             noise,
             sampling: seeded(config.seed, stream::SAMPLING),
             batch: Batch::default(),
@@ -155,6 +159,11 @@ impl<A: Actor> Ddpg<A> {
     /// The replay buffer.
     pub fn buffer(&self) -> &ReplayBuffer {
         &self.buffer
+    }
+
+    /// The demonstrations stored with [`demonstrate`](Self::demonstrate).
+    pub fn demonstrations(&self) -> &ReplayBuffer {
+        &self.demonstrations
     }
 
     /// Transitions observed so far.
@@ -214,6 +223,22 @@ impl<A: Actor> Ddpg<A> {
         Ok(())
     }
 
+    /// Store a transition another driver made (a demonstration, as in DDPG from
+    /// demonstrations, Večerík et al. 2017): minibatches draw from the demonstrations and
+    /// the replay buffer as from one store, and demonstrations are never overwritten. They
+    /// count as no step of the agent's (no noise decay, no step count) and are not saved
+    /// with it: whoever resumes a saved agent stores them again first. Rejects wrong widths
+    /// and non-finite values.
+    pub fn demonstrate(&mut self, t: &Transition<'_>) -> Result<(), DdpgError> {
+        let (o, a) = (self.actor.obs_dim(), self.actor.act_dim());
+        check_input("demonstrated observation", t.obs, o)?;
+        check_input("demonstrated next observation", t.next_obs, o)?;
+        check_input("demonstrated action", t.action, a)?;
+        check_input("demonstrated reward", &[t.reward], 1)?;
+        self.demonstrations.push(t);
+        Ok(())
+    }
+
     /// The updates of one environment step: `updates_per_step` DDPG updates (the
     /// thesis: one), returning the last one's losses, or `None` during warm-up (fewer
     /// than `learning_starts` transitions, or fewer than a batch).
@@ -233,11 +258,15 @@ impl<A: Actor> Ddpg<A> {
     /// step and both soft target updates.
     fn update_once(&mut self) -> Result<Option<Losses>, DdpgError> {
         let n = self.config.batch_size;
-        if self.buffer.len() < self.config.learning_starts.max(n) {
+        if self.buffer.len() + self.demonstrations.len() < self.config.learning_starts.max(n) {
             return Ok(None);
         }
-        self.buffer
-            .sample_into(n, &mut self.sampling, &mut self.batch);
+        sample_union_into(
+            &[&self.demonstrations, &self.buffer],
+            n,
+            &mut self.sampling,
+            &mut self.batch,
+        );
         let (od, ad) = (self.actor.obs_dim(), self.actor.act_dim());
         let plain = self.device.clone().inner();
         let b = &self.batch;
@@ -781,6 +810,95 @@ mod tests {
                 .unwrap();
         }
         agent
+    }
+
+    fn demonstrated(agent: &mut Ddpg<MlpActor>, k: usize) {
+        for k in 0..k {
+            let x = 1.0 - k as f32 / 8.0;
+            agent
+                .demonstrate(&Transition {
+                    obs: &[x, x],
+                    action: &[-x],
+                    reward: 2.0 * x,
+                    next_obs: &[x, -x],
+                    terminated: k == 3,
+                })
+                .unwrap();
+        }
+    }
+
+    #[test]
+    fn demonstrations_are_learnt_from_count_no_step_and_are_not_saved() {
+        let config = DdpgConfig {
+            hidden: [8, 8],
+            batch_size: 4,
+            learning_starts: 4,
+            ..DdpgConfig::thesis()
+        };
+        let mut agent = Ddpg::mlp(2, 1, config.clone(), &Device::flex());
+        demonstrated(&mut agent, 6);
+        assert_eq!(agent.demonstrations().len(), 6);
+        assert_eq!((agent.env_steps(), agent.buffer().len()), (0, 0));
+        assert_eq!(
+            agent.noise_scale(),
+            1.0,
+            "no step of the agent's: no noise decay"
+        );
+        // They fill the minibatch on their own: the agent learns before it has driven.
+        let before = flat(agent.actor());
+        assert!(agent.update().unwrap().is_some());
+        assert_ne!(flat(agent.actor()), before);
+
+        // Saved and loaded, the file holds the agent without them, and the agent that
+        // loads it keeps its own.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("agent.ddpg");
+        agent.save(&path, true).unwrap();
+        let mut fresh = Ddpg::mlp(2, 1, config, &Device::flex());
+        fresh.load(&path).unwrap();
+        assert_eq!(fresh.demonstrations().len(), 0);
+        assert_eq!(fresh.updates(), 1);
+        agent.load(&path).unwrap();
+        assert_eq!(agent.demonstrations().len(), 6);
+    }
+
+    #[test]
+    fn demonstrations_change_the_minibatches_of_an_agent_that_has_driven() {
+        let (mut plain, mut shown) = (filled_agent(), filled_agent());
+        demonstrated(&mut shown, 8);
+        for _ in 0..3 {
+            plain.update().unwrap();
+            shown.update().unwrap();
+        }
+        assert_ne!(flat(plain.critic()), flat(shown.critic()));
+        assert_eq!(plain.env_steps(), shown.env_steps());
+    }
+
+    #[test]
+    fn demonstrate_rejects_non_finite_and_misshapen_input() {
+        let mut agent = filled_agent();
+        let nan = agent.demonstrate(&Transition {
+            obs: &[0.0, f32::NAN],
+            action: &[0.0],
+            reward: 0.0,
+            next_obs: &[0.0, 0.0],
+            terminated: false,
+        });
+        assert!(
+            nan.unwrap_err()
+                .to_string()
+                .contains("demonstrated observation"),
+            "the error names the demonstration"
+        );
+        let wide = agent.demonstrate(&Transition {
+            obs: &[0.0, 0.0],
+            action: &[0.0, 1.0],
+            reward: 0.0,
+            next_obs: &[0.0, 0.0],
+            terminated: false,
+        });
+        assert!(wide.is_err());
+        assert_eq!(agent.demonstrations().len(), 0);
     }
 
     #[test]

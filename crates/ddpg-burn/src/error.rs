@@ -32,7 +32,8 @@ pub enum DdpgError {
     /// value.
     #[error("bad {what}: {detail}")]
     BadInput {
-        /// "observation", "action", "reward", "next observation" or "replacement actor".
+        /// "observation", "action", "reward", "next observation", "replacement actor", or
+        /// one of the first four of a demonstration ("demonstrated observation", …).
         what: &'static str,
         /// What was wrong with it.
         detail: String,

@@ -57,7 +57,7 @@ pub use fused_adam::FusedAdam;
 pub use networks::{Actor, Critic, CriticAction, MlpActor, OutputInit};
 pub use noise::{OuNoise, OuNoiseState};
 pub use pendulum::Pendulum;
-pub use replay::{Batch, ReplayBuffer, Transition};
+pub use replay::{Batch, ReplayBuffer, Transition, sample_union_into};
 pub use rng::{RngState, seeded};
 pub use train::{
     ContinuousEnv, Episode, Step, TrainError, TrainLog, episode_seed, evaluate, train,

@@ -117,27 +117,63 @@ impl ReplayBuffer {
 
     /// Fill `batch` with `n` transitions drawn uniformly with replacement.
     pub fn sample_into(&self, n: usize, rng: &mut ChaCha8Rng, batch: &mut Batch) {
-        assert!(!self.is_empty(), "sampling from an empty replay buffer");
-        let (o, a) = (self.obs_dim, self.act_dim);
-        batch.obs.clear();
-        batch.action.clear();
-        batch.reward.clear();
-        batch.next_obs.clear();
-        batch.done.clear();
-        for _ in 0..n {
-            let i = rng.random_range(0..self.len);
-            batch.obs.extend_from_slice(&self.obs[i * o..(i + 1) * o]);
-            batch
-                .action
-                .extend_from_slice(&self.action[i * a..(i + 1) * a]);
-            batch.reward.push(self.reward[i]);
-            batch
-                .next_obs
-                .extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
-            batch.done.push(self.done[i]);
-        }
-        batch.len = n;
+        sample_union_into(&[self], n, rng, batch);
     }
+
+    /// Copies transition `i` to the end of `batch`'s rows.
+    fn copy_row(&self, i: usize, batch: &mut Batch) {
+        let (o, a) = (self.obs_dim, self.act_dim);
+        batch.obs.extend_from_slice(&self.obs[i * o..(i + 1) * o]);
+        batch
+            .action
+            .extend_from_slice(&self.action[i * a..(i + 1) * a]);
+        batch.reward.push(self.reward[i]);
+        batch
+            .next_obs
+            .extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
+        batch.done.push(self.done[i]);
+    }
+}
+
+/// Fill `batch` with `n` transitions drawn uniformly with replacement from all of
+/// `buffers` as if they were one (their transitions in order), so that a buffer kept
+/// apart (demonstrations) is sampled as often as its share of the whole. One buffer
+/// alone draws exactly what [`ReplayBuffer::sample_into`] draws, and so does a list whose
+/// other buffers are empty.
+///
+/// # Panics
+/// If every buffer is empty, or their dimensions differ (programming errors).
+pub fn sample_union_into(
+    buffers: &[&ReplayBuffer],
+    n: usize,
+    rng: &mut ChaCha8Rng,
+    batch: &mut Batch,
+) {
+    let total: usize = buffers.iter().map(|b| b.len).sum();
+    assert!(total > 0, "sampling from an empty replay buffer");
+    let first = buffers[0];
+    assert!(
+        buffers
+            .iter()
+            .all(|b| (b.obs_dim, b.act_dim) == (first.obs_dim, first.act_dim)),
+        "replay buffers of different widths"
+    );
+    batch.obs.clear();
+    batch.action.clear();
+    batch.reward.clear();
+    batch.next_obs.clear();
+    batch.done.clear();
+    for _ in 0..n {
+        let mut i = rng.random_range(0..total);
+        for buffer in buffers {
+            if i < buffer.len {
+                buffer.copy_row(i, batch);
+                break;
+            }
+            i -= buffer.len;
+        }
+    }
+    batch.len = n;
 }
 
 #[cfg(test)]
@@ -189,5 +225,41 @@ mod tests {
             distinct.len() >= 8,
             "uniform sampling should reach most slots"
         );
+    }
+
+    #[test]
+    fn a_union_with_empty_buffers_draws_what_one_buffer_draws() {
+        let mut buf = ReplayBuffer::new(10, 1, 2);
+        for k in 0..7 {
+            push(&mut buf, k as f32);
+        }
+        let empty = ReplayBuffer::new(10, 1, 2);
+        let (mut one, mut union) = (Batch::default(), Batch::default());
+        buf.sample_into(64, &mut seeded(9, 0), &mut one);
+        sample_union_into(&[&empty, &buf, &empty], 64, &mut seeded(9, 0), &mut union);
+        assert_eq!(one.reward, union.reward);
+        assert_eq!(one.obs, union.obs);
+        assert_eq!(one.action, union.action);
+    }
+
+    #[test]
+    fn a_union_samples_each_buffer_by_its_share() {
+        let mut kept = ReplayBuffer::new(usize::MAX, 1, 2);
+        let mut buf = ReplayBuffer::new(100, 1, 2);
+        for k in 0..25 {
+            push(&mut kept, -1.0 - k as f32);
+        }
+        for k in 0..75 {
+            push(&mut buf, k as f32);
+        }
+        let mut batch = Batch::default();
+        sample_union_into(&[&kept, &buf], 4000, &mut seeded(3, 0), &mut batch);
+        let from_kept = batch.reward.iter().filter(|&&r| r < 0.0).count();
+        // A quarter of the transitions are kept ones: 1000 expected, σ ≈ 27.
+        assert!((900..1100).contains(&from_kept), "{from_kept} of 4000");
+        for j in 0..batch.len {
+            let k = batch.reward[j];
+            assert_eq!(batch.action[2 * j..2 * j + 2], [k, -k], "row {j}");
+        }
     }
 }
