@@ -115,6 +115,11 @@ pub struct RunArgs {
     /// thesis, docs/tasks.md) [default: 0].
     #[arg(long, value_name = "EPISODES")]
     pub demonstrations: Option<u64>,
+    /// With --demonstrations: the actor also regresses on the bot's actions where the
+    /// critic rates them above its own (Q-filtered behaviour cloning), weighted by
+    /// TD3+BC's ALPHA (2.5 in its paper; smaller clones more) [default: no cloning].
+    #[arg(long, value_name = "ALPHA")]
+    pub clone_demonstrations: Option<f32>,
     /// Hidden layers of new nodes added to the genome ERL hands to DDPG, as widths, e.g.
     /// 150,300 (the thesis's DDPG actor); their weights into the outputs start at 0, so
     /// the actor starts as the evolved policy, with DDPG's capacity (beyond the thesis;
@@ -260,6 +265,12 @@ impl RunArgs {
             given.push((
                 format!("--demonstrations {episodes}"),
                 Setting::Demonstrations(episodes),
+            ));
+        }
+        if let Some(alpha) = self.clone_demonstrations {
+            given.push((
+                format!("--clone-demonstrations {alpha}"),
+                Setting::CloneDemonstrations(alpha),
             ));
         }
         if let Some(widths) = &self.widen_actor {
@@ -841,6 +852,37 @@ mod tests {
             err.contains("--demonstrations") && err.contains("neat has no DDPG stage"),
             "{err}"
         );
+        let cloning = RunArgs {
+            clone_demonstrations: Some(2.5),
+            ..args.clone()
+        };
+        let ddpg: DdpgExperiment = cloning.experiment(&run).unwrap();
+        assert_eq!(ddpg.experiment.demonstration_cloning, Some(2.5));
+        assert!(
+            toml::to_string(&ddpg)
+                .unwrap()
+                .contains("demonstration_cloning = 2.5")
+        );
+        for (bad, why) in [
+            (
+                RunArgs {
+                    clone_demonstrations: Some(2.5),
+                    ..RunArgs::default()
+                },
+                "add --demonstrations",
+            ),
+            (
+                RunArgs {
+                    clone_demonstrations: Some(0.0),
+                    ..args.clone()
+                },
+                "positive number",
+            ),
+        ] {
+            let err = bad.experiment::<DdpgExperiment>(&run).map(drop);
+            let err = format!("{:#}", err.expect_err("refused"));
+            assert!(err.contains(why), "{err}");
+        }
     }
 
     #[test]

@@ -362,13 +362,14 @@ fn ddpg_with_held_actions_and_more_updates_resumes_to_the_same_run() {
     killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 8, &[]);
 }
 
-/// The bot's demonstrations are not in the checkpoint: a resumed stage drives them again
-/// and learns from the same transitions, so it resumes to the run that was not killed,
-/// and that run is not the run without them.
+/// The bot's demonstrations (and whether they are cloned) are not in the checkpoint: a
+/// resumed stage drives them again and learns from the same transitions, so it resumes
+/// to the run that was not killed, and that run is not the run without them.
 #[test]
 fn ddpg_with_demonstrations_resumes_to_the_same_run() {
     let mut exp = ddpg();
     exp.experiment.demonstrations = 2;
+    exp.experiment.demonstration_cloning = Some(2.5);
     let tmp = tempfile::tempdir().unwrap();
     let (shown, plain) = (tmp.path().join("shown"), tmp.path().join("plain"));
     prepare(&shown, "ddpg", 6, exp.clone());

@@ -139,6 +139,7 @@ pub fn train_actor<A: Actor>(
     let repeat = exp.experiment.env.action_repeat;
     let mut progress = resume(dir, &mut agent, after, &schedule, repeat)?;
     // A saved agent holds no demonstrations: they are driven again on every (re)start.
+    agent.set_demonstration_cloning(exp.experiment.demonstration_cloning);
     if exp.experiment.demonstrations > 0 && agent.demonstrations().is_empty() {
         let shown = demonstrate(&exp.experiment, &mut agent)?;
         eprintln!(

@@ -89,6 +89,8 @@ pub enum Setting {
     DdpgTicksPerEpisode(u64),
     /// `--demonstrations`: the reference bot's episodes each DDPG stage learns from.
     Demonstrations(u64),
+    /// `--clone-demonstrations`: TD3+BC's α for cloning them (after `Demonstrations`).
+    CloneDemonstrations(f32),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--widen-actor`: hidden layers added to ERL's handed-over genome.
@@ -218,6 +220,16 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                     format!("{name} has no DDPG stage to learn from demonstrations")
                 })?;
                 self.experiment_mut().demonstrations = *episodes;
+                Ok(())
+            }
+            Setting::CloneDemonstrations(alpha) => {
+                if !(alpha.is_finite() && *alpha > 0.0) {
+                    bail!("the cloning weight α is a positive number, not {alpha}");
+                }
+                if self.experiment().demonstrations == 0 {
+                    bail!("cloning needs demonstrations to clone: add --demonstrations EPISODES");
+                }
+                self.experiment_mut().demonstration_cloning = Some(*alpha);
                 Ok(())
             }
             Setting::Ddpg(changes) => {

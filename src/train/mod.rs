@@ -76,6 +76,11 @@ pub struct Experiment {
     /// the thesis; [`demonstrations`]). 0: none, the thesis's DDPG.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub demonstrations: u64,
+    /// TD3+BC's α when the DDPG stages also clone the demonstrations where their critic
+    /// rates them above the actor's own actions (`--clone-demonstrations`;
+    /// `ddpg_burn::Ddpg::set_demonstration_cloning`). Absent: DDPG's actor loss.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub demonstration_cloning: Option<f32>,
     /// The task: observation, reward, termination (thesis §3.6–3.8, §4.2).
     pub env: EnvConfig,
 }
@@ -110,6 +115,7 @@ impl Experiment {
             rolling_starts: false,
             ddpg_ticks_per_episode: task.ddpg_ticks_per_episode(),
             demonstrations: 0,
+            demonstration_cloning: None,
             env: task.env(),
         }
     }

@@ -62,6 +62,9 @@ pub struct Ddpg<A: Actor> {
     /// Transitions of another driver, sampled beside the buffer and never overwritten
     /// ([`Ddpg::demonstrate`]); not part of a saved agent.
     pub(crate) demonstrations: ReplayBuffer,
+    /// TD3+BC's α for cloning the demonstrations, when on
+    /// ([`Ddpg::set_demonstration_cloning`]); not part of a saved agent.
+    pub(crate) cloning: Option<f32>,
     pub(crate) noise: OuNoise,
     /// Draws minibatch indices.
     pub(crate) sampling: ChaCha8Rng,
@@ -126,6 +129,7 @@ impl<A: Actor> Ddpg<A> {
             critic_optim: OptimizerSlot(adam()),
             buffer: ReplayBuffer::new(config.buffer_size, obs_dim, act_dim),
             demonstrations: ReplayBuffer::new(usize::MAX, obs_dim, act_dim),
+            cloning: None,
             noise,
             sampling: seeded(config.seed, stream::SAMPLING),
             batch: Batch::default(),
@@ -159,6 +163,20 @@ impl<A: Actor> Ddpg<A> {
     /// The replay buffer.
     pub fn buffer(&self) -> &ReplayBuffer {
         &self.buffer
+    }
+
+    /// Whether (and how strongly) the actor also regresses on the demonstrated actions:
+    /// with `Some(α)` its loss gains the Q-filtered behaviour cloning of Nair et al. 2018,
+    /// on the minibatch's demonstrated rows whose action the critic rates above the
+    /// actor's own, weighted as TD3+BC weighs it (Fujimoto & Gu 2021, α = 2.5 there):
+    ///
+    /// `−mean Q(s, μ(s)) + (mean |Q(s, μ(s))| / α) · (1/n) Σ_D 1[Q(s, a) > Q(s, μ(s))] ‖μ(s) − a‖²`
+    ///
+    /// so that the two terms keep their ratio whatever the scale of the returns. `None`
+    /// (the default) is DDPG's actor loss. Like the demonstrations it is not saved with
+    /// the agent.
+    pub fn set_demonstration_cloning(&mut self, alpha: Option<f32>) {
+        self.cloning = alpha;
     }
 
     /// The demonstrations stored with [`demonstrate`](Self::demonstrate).
@@ -323,6 +341,10 @@ impl<A: Actor> Ddpg<A> {
         // weights need no gradient here, only the path through its input.
         let frozen_critic = self.critic.clone().no_grad();
         let action = self.actor.forward(obs.clone());
+        let cloning = match self.cloning {
+            Some(alpha) => self.cloning_loss(alpha, obs.clone(), action.clone()),
+            None => None,
+        };
         let (actor_loss, actor_value) = match self.config.action_gradient {
             ActionGradient::Plain => {
                 let loss = frozen_critic.forward(obs, action).mean().neg();
@@ -348,6 +370,10 @@ impl<A: Actor> Ddpg<A> {
                     .div_scalar(2.0);
                 ((action * (dq * room)).sum().neg(), value)
             }
+        };
+        let actor_loss = match cloning {
+            Some(cloning) => actor_loss + cloning,
+            None => actor_loss,
         };
         let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
         let (optim, lr) = (&mut self.actor_optim.0, self.config.lr_actor);
@@ -384,6 +410,35 @@ impl<A: Actor> Ddpg<A> {
             q_next = q_next.min_pair(twin.target.forward(next_obs, next_action));
         }
         reward + not_done * q_next.mul_scalar(self.config.gamma)
+    }
+
+    /// The behaviour-cloning term of [`set_demonstration_cloning`](Self::set_demonstration_cloning)
+    /// for the minibatch in `self.batch`, whose observations are `obs` and the actor's
+    /// actions for them `action` (on the graph); `None` when no demonstrated row passes
+    /// the Q filter. The filter and the weight are computed off the graph: only
+    /// `‖μ(s) − a‖²` is differentiated.
+    fn cloning_loss(&self, alpha: f32, obs: Tensor<2>, action: Tensor<2>) -> Option<Tensor<1>> {
+        let b = &self.batch;
+        let (n, ad) = (b.len, self.actor.act_dim());
+        let plain = self.device.clone().inner();
+        let shown = Tensor::<2>::from_data(TensorData::new(b.action.clone(), [n, ad]), &plain);
+        let critic = self.critic.valid();
+        let obs = obs.inner();
+        let q_shown = critic.forward(obs.clone(), shown.clone()).into_data();
+        let q_own = critic.forward(obs, action.clone().inner()).into_data();
+        let (q_shown, q_own) = (f32s(&q_shown), f32s(&q_own));
+        let filter: Vec<f32> = (0..n)
+            .map(|i| f32::from(u8::from(b.source[i] == 0 && q_shown[i] > q_own[i])))
+            .collect();
+        if filter.iter().all(|&f| f == 0.0) {
+            return None;
+        }
+        let weight = q_own.iter().map(|q| q.abs()).sum::<f32>() / n as f32 / alpha;
+        let filter = Tensor::<2>::from_data(TensorData::new(filter, [n, 1]), &self.device);
+        let shown =
+            Tensor::<2>::from_data(TensorData::new(b.action.clone(), [n, ad]), &self.device);
+        let squared = (action - shown).square().sum_dim(1);
+        Some((squared * filter).sum().mul_scalar(weight / n as f32))
     }
 
     /// `−mean Q(s, μ(s))`, computed off the autodiff graph, for updates that leave the
@@ -872,6 +927,81 @@ mod tests {
         }
         assert_ne!(flat(plain.critic()), flat(shown.critic()));
         assert_eq!(plain.env_steps(), shown.env_steps());
+    }
+
+    /// An agent of one input and one output shown two actions in every state: −0.5,
+    /// worth 1, and +0.5, worth 0 (one-step episodes).
+    fn shown_two_actions(cloning: Option<f32>) -> Ddpg<MlpActor> {
+        let config = DdpgConfig {
+            hidden: [16, 16],
+            batch_size: 16,
+            learning_starts: 16,
+            ..DdpgConfig::thesis()
+        };
+        let mut agent = Ddpg::mlp(1, 1, config, &Device::flex());
+        agent.set_demonstration_cloning(cloning);
+        for k in 0..64 {
+            let x = k as f32 / 32.0 - 1.0;
+            for (action, reward) in [(-0.5, 1.0), (0.5, 0.0)] {
+                agent
+                    .demonstrate(&Transition {
+                        obs: &[x],
+                        action: &[action],
+                        reward,
+                        next_obs: &[x],
+                        terminated: true,
+                    })
+                    .unwrap();
+            }
+        }
+        agent
+    }
+
+    fn distance_to_minus_half(agent: &mut Ddpg<MlpActor>) -> f32 {
+        let xs = [-0.9f32, -0.3, 0.2, 0.8];
+        xs.iter()
+            .map(|&x| (agent.act(&[x], false)[0] + 0.5).abs())
+            .sum::<f32>()
+            / xs.len() as f32
+    }
+
+    /// Cloned without the Q filter, a strong cloning term would hold the actor at the two
+    /// actions' mean, 0.5 from the better one; filtered, it clones the better one only,
+    /// and only where the critic rates it above the actor's own (plain DDPG's actor
+    /// wanders off along the critic's extrapolation).
+    #[test]
+    fn cloning_pulls_the_actor_to_the_demonstrations_the_critic_rates_higher() {
+        let (mut plain, mut cloning) = (shown_two_actions(None), shown_two_actions(Some(0.01)));
+        let start = distance_to_minus_half(&mut plain);
+        assert_eq!(
+            start,
+            distance_to_minus_half(&mut cloning),
+            "one seed, one actor"
+        );
+        for _ in 0..3000 {
+            plain.update().unwrap().unwrap();
+            cloning.update().unwrap().unwrap();
+        }
+        let (d_plain, d_cloning) = (
+            distance_to_minus_half(&mut plain),
+            distance_to_minus_half(&mut cloning),
+        );
+        assert!(
+            d_cloning < 0.3 && d_cloning < d_plain / 1.5,
+            "from {start}: cloning {d_cloning}, plain {d_plain}"
+        );
+    }
+
+    #[test]
+    fn cloning_without_demonstrations_is_ddpgs_update() {
+        let (mut plain, mut cloning) = (filled_agent(), filled_agent());
+        cloning.set_demonstration_cloning(Some(2.5));
+        for _ in 0..5 {
+            plain.update().unwrap();
+            cloning.update().unwrap();
+        }
+        assert_eq!(flat(plain.actor()), flat(cloning.actor()));
+        assert_eq!(flat(plain.critic()), flat(cloning.critic()));
     }
 
     #[test]

@@ -32,6 +32,9 @@ pub struct Batch {
     pub next_obs: Vec<f32>,
     /// `len`: 1 where the transition terminated, else 0.
     pub done: Vec<f32>,
+    /// `len`: which of the buffers sampled together each transition came from (its index
+    /// in the list given to [`sample_union_into`]; 0 for a buffer sampled alone).
+    pub source: Vec<usize>,
     /// Number of transitions.
     pub len: usize,
 }
@@ -163,11 +166,13 @@ pub fn sample_union_into(
     batch.reward.clear();
     batch.next_obs.clear();
     batch.done.clear();
+    batch.source.clear();
     for _ in 0..n {
         let mut i = rng.random_range(0..total);
-        for buffer in buffers {
+        for (source, buffer) in buffers.iter().enumerate() {
             if i < buffer.len {
                 buffer.copy_row(i, batch);
+                batch.source.push(source);
                 break;
             }
             i -= buffer.len;
@@ -255,6 +260,15 @@ mod tests {
         let mut batch = Batch::default();
         sample_union_into(&[&kept, &buf], 4000, &mut seeded(3, 0), &mut batch);
         let from_kept = batch.reward.iter().filter(|&&r| r < 0.0).count();
+        let sources: Vec<usize> = batch
+            .reward
+            .iter()
+            .map(|&r| usize::from(r >= 0.0))
+            .collect();
+        assert_eq!(
+            batch.source, sources,
+            "each row names the buffer it came from"
+        );
         // A quarter of the transitions are kept ones: 1000 expected, σ ≈ 27.
         assert!((900..1100).contains(&from_kept), "{from_kept} of 4000");
         for j in 0..batch.len {
