@@ -5,6 +5,7 @@
 //! - [`erl`]: sequential ERL (thesis §3.5, Appendix C then B): NEAT, convert, DDPG.
 //! - [`iterative`]: iterative ERL (the thesis's future work), round after round.
 //! - [`collapse`]: the DDPG stages' collapse guard.
+//! - [`demonstrations`]: the reference bot's episodes a DDPG stage may learn from (opt-in).
 //! - [`learner`]: the table of the four: names, command-line settings, training.
 //!
 //! A stage (`neat`, `ddpg`) keeps `checkpoint.<stage>` and `progress-<stage>.toml`, so an
