@@ -120,6 +120,11 @@ pub struct RunArgs {
     /// TD3+BC's ALPHA (2.5 in its paper; smaller clones more) [default: no cloning].
     #[arg(long, value_name = "ALPHA")]
     pub clone_demonstrations: Option<f32>,
+    /// With --demonstrations: σ of Ornstein–Uhlenbeck noise (Appendix B's θ) on the bot's
+    /// actions, so that its episodes show recoveries from where a learner strays
+    /// [default: none].
+    #[arg(long, value_name = "SIGMA")]
+    pub demonstration_noise: Option<f32>,
     /// Hidden layers of new nodes added to the genome ERL hands to DDPG, as widths, e.g.
     /// 150,300 (the thesis's DDPG actor); their weights into the outputs start at 0, so
     /// the actor starts as the evolved policy, with DDPG's capacity (beyond the thesis;
@@ -271,6 +276,12 @@ impl RunArgs {
             given.push((
                 format!("--clone-demonstrations {alpha}"),
                 Setting::CloneDemonstrations(alpha),
+            ));
+        }
+        if let Some(sigma) = self.demonstration_noise {
+            given.push((
+                format!("--demonstration-noise {sigma}"),
+                Setting::DemonstrationNoise(sigma),
             ));
         }
         if let Some(widths) = &self.widen_actor {
@@ -856,8 +867,14 @@ mod tests {
             clone_demonstrations: Some(2.5),
             ..args.clone()
         };
-        let ddpg: DdpgExperiment = cloning.experiment(&run).unwrap();
+        let ddpg: DdpgExperiment = RunArgs {
+            demonstration_noise: Some(0.1),
+            ..cloning.clone()
+        }
+        .experiment(&run)
+        .unwrap();
         assert_eq!(ddpg.experiment.demonstration_cloning, Some(2.5));
+        assert_eq!(ddpg.experiment.demonstration_noise, Some(0.1));
         assert!(
             toml::to_string(&ddpg)
                 .unwrap()
@@ -877,6 +894,13 @@ mod tests {
                     ..args.clone()
                 },
                 "positive number",
+            ),
+            (
+                RunArgs {
+                    demonstration_noise: Some(0.1),
+                    ..RunArgs::default()
+                },
+                "add --demonstrations",
             ),
         ] {
             let err = bad.experiment::<DdpgExperiment>(&run).map(drop);

@@ -9,12 +9,17 @@
 //! to cruise (docs/tasks.md, "TD3's update"); the bot's transitions show the critic what
 //! the track's speeds are worth on the bot's line.
 //!
+//! With `demonstration_noise` σ the bot's actions get Ornstein–Uhlenbeck noise (θ and μ of
+//! Appendix B, σ given, no decay) and the noisy action it drove is what is stored: the
+//! demonstrations then cover the bot's recoveries from where a learner strays, and cloning
+//! regresses on the noise's mean, the bot's own action.
+//!
 //! The episodes are the same for a seed every time (their starts come from their own
 //! stream of [`episode_seed`]), and a saved agent does not hold them, so a resumed stage
 //! drives them again and learns from the same transitions.
 
 use anyhow::{Context, Result};
-use ddpg_burn::{Actor, Ddpg, Transition};
+use ddpg_burn::{Actor, Ddpg, DdpgConfig, OuNoise, Transition, seeded};
 use scr_env::episode_seed;
 use scr_sim::bot::Bot;
 
@@ -23,6 +28,8 @@ use crate::train::Experiment;
 /// Mixed into the run's seed for the demonstrations' starts, so that they are not the
 /// starts of the learner's own first episodes.
 const STREAM: u64 = 0xDE40_0057_2A71_0001;
+/// The stream of the demonstrations' noise (ddpg-burn's own streams are small numbers).
+const NOISE_STREAM: u64 = 0xDE40;
 
 /// What the bot's demonstrations hold.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +57,11 @@ pub fn demonstrate<A: Actor>(exp: &Experiment, agent: &mut Ddpg<A>) -> Result<De
     let template = Bot::new(&track);
     let mut env = exp.make_env()?;
     let scale = exp.task.reward_scale();
+    let appendix_b = DdpgConfig::thesis();
+    let mut noise = exp.demonstration_noise.map(|sigma| {
+        let rng = seeded(exp.seed, NOISE_STREAM);
+        OuNoise::new(2, appendix_b.ou_mu, appendix_b.ou_theta, sigma, 0, rng)
+    });
     let mut shown = Demonstrated {
         episodes: 0,
         transitions: 0,
@@ -59,9 +71,17 @@ pub fn demonstrate<A: Actor>(exp: &Experiment, agent: &mut Ddpg<A>) -> Result<De
     for k in 0..exp.demonstrations {
         let mut bot = template.clone();
         let mut obs = env.reset(demonstration_seed(exp.seed, k))?;
+        if let Some(noise) = noise.as_mut() {
+            noise.reset();
+        }
         let stats = loop {
             let a = bot.drive(env.frame());
-            let action = [a.steer as f32, (a.accel - a.brake) as f32];
+            let mut action = [a.steer as f32, (a.accel - a.brake) as f32];
+            if let Some(noise) = noise.as_mut() {
+                let mut n = [0.0; 2];
+                noise.sample(&mut n);
+                action = [0, 1].map(|i| (action[i] + n[i]).clamp(-1.0, 1.0));
+            }
             let step = env.step(action)?;
             agent
                 .demonstrate(&Transition {
@@ -123,6 +143,23 @@ mod tests {
         let mut again = agent(&exp);
         demonstrate(&exp, &mut again).unwrap();
         assert_eq!(again.demonstrations(), first.demonstrations());
+    }
+
+    #[test]
+    fn noisy_demonstrations_store_the_actions_driven_the_same_way_every_time() {
+        let mut exp = Experiment::with_task(3, TaskPreset::Laps);
+        exp.demonstrations = 1;
+        let mut clean = agent(&exp);
+        demonstrate(&exp, &mut clean).unwrap();
+        exp.demonstration_noise = Some(0.1);
+        let (mut noisy, mut again) = (agent(&exp), agent(&exp));
+        let shown = demonstrate(&exp, &mut noisy).unwrap();
+        demonstrate(&exp, &mut again).unwrap();
+        assert_eq!(noisy.demonstrations(), again.demonstrations());
+        assert_ne!(noisy.demonstrations(), clean.demonstrations());
+        // With noise of σ 0.1 on its pedal and steering the bot still drives kilometres
+        // (2.9 km here before it strays off the road).
+        assert!(shown.distance_m > 1000.0, "{shown:?}");
     }
 
     #[test]

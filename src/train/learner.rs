@@ -91,6 +91,8 @@ pub enum Setting {
     Demonstrations(u64),
     /// `--clone-demonstrations`: TD3+BC's α for cloning them (after `Demonstrations`).
     CloneDemonstrations(f32),
+    /// `--demonstration-noise`: σ of the noise on the bot's actions (after `Demonstrations`).
+    DemonstrationNoise(f32),
     /// `--max-steps`: the episodes' step limit.
     MaxSteps(u32),
     /// `--widen-actor`: hidden layers added to ERL's handed-over genome.
@@ -230,6 +232,18 @@ pub trait Learner: Serialize + DeserializeOwned + Clone + PartialEq + Send + Syn
                     bail!("cloning needs demonstrations to clone: add --demonstrations EPISODES");
                 }
                 self.experiment_mut().demonstration_cloning = Some(*alpha);
+                Ok(())
+            }
+            Setting::DemonstrationNoise(sigma) => {
+                if !(sigma.is_finite() && *sigma >= 0.0) {
+                    bail!("the demonstrations' noise σ is a number of at least 0, not {sigma}");
+                }
+                if self.experiment().demonstrations == 0 {
+                    bail!(
+                        "noise on demonstrations needs demonstrations: add --demonstrations EPISODES"
+                    );
+                }
+                self.experiment_mut().demonstration_noise = Some(*sigma);
                 Ok(())
             }
             Setting::Ddpg(changes) => {

@@ -82,6 +82,10 @@ pub struct Experiment {
     /// `ddpg_burn::Ddpg::set_demonstration_cloning`). Absent: DDPG's actor loss.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub demonstration_cloning: Option<f32>,
+    /// σ of the Ornstein–Uhlenbeck noise on the bot's demonstrated actions
+    /// (`--demonstration-noise`; [`demonstrations`]). Absent: the bot's own actions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub demonstration_noise: Option<f32>,
     /// The task: observation, reward, termination (thesis §3.6–3.8, §4.2).
     pub env: EnvConfig,
 }
@@ -117,6 +121,7 @@ impl Experiment {
             ddpg_ticks_per_episode: task.ddpg_ticks_per_episode(),
             demonstrations: 0,
             demonstration_cloning: None,
+            demonstration_noise: None,
             env: task.env(),
         }
     }
