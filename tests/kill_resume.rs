@@ -383,3 +383,13 @@ fn ddpg_with_demonstrations_resumes_to_the_same_run() {
     );
     killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 8, &[]);
 }
+
+/// TD3's second critic, its target and its Adam state are in the checkpoint, and its
+/// smoothing noise comes from the minibatch generator whose position is saved: a killed
+/// TD3 run resumes to the run that was not killed.
+#[test]
+fn ddpg_with_td3_resumes_to_the_same_run() {
+    let mut exp = ddpg();
+    exp.ddpg.td3 = Some(ddpg_burn::Td3::paper());
+    killed_runs_resume_to_the_whole_run("ddpg", 6, exp, 8, &[]);
+}
