@@ -372,7 +372,10 @@ impl<A: Actor> Ddpg<A> {
             }
         };
         let actor_loss = match cloning {
-            Some(cloning) => actor_loss + cloning,
+            Some(cloning) => {
+                self.finite(cloning.clone(), "demonstration cloning loss")?;
+                actor_loss + cloning
+            }
             None => actor_loss,
         };
         let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
