@@ -34,6 +34,9 @@ use crate::rng::{seeded, stream};
 use crate::rollback::{Snapshot, first_non_finite};
 use crate::td3::{TwinCritic, smoothed};
 
+/// The `source` of a minibatch row drawn from the demonstrations (they are sampled first).
+const DEMONSTRATED: usize = 0;
+
 /// Losses of one update, read back from the device.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Losses {
@@ -231,11 +234,7 @@ impl<A: Actor> Ddpg<A> {
 
     /// Store a transition; rejects wrong widths and non-finite values.
     pub fn observe(&mut self, t: &Transition<'_>) -> Result<(), DdpgError> {
-        let (o, a) = (self.actor.obs_dim(), self.actor.act_dim());
-        check_input("observation", t.obs, o)?;
-        check_input("next observation", t.next_obs, o)?;
-        check_input("action", t.action, a)?;
-        check_input("reward", &[t.reward], 1)?;
+        self.check_transition(t, ["observation", "next observation", "action", "reward"])?;
         self.buffer.push(t);
         self.env_steps += 1;
         Ok(())
@@ -248,18 +247,37 @@ impl<A: Actor> Ddpg<A> {
     /// with it: whoever resumes a saved agent stores them again first. Rejects wrong widths
     /// and non-finite values.
     pub fn demonstrate(&mut self, t: &Transition<'_>) -> Result<(), DdpgError> {
-        let (o, a) = (self.actor.obs_dim(), self.actor.act_dim());
-        check_input("demonstrated observation", t.obs, o)?;
-        check_input("demonstrated next observation", t.next_obs, o)?;
-        check_input("demonstrated action", t.action, a)?;
-        check_input("demonstrated reward", &[t.reward], 1)?;
+        self.check_transition(
+            t,
+            [
+                "demonstrated observation",
+                "demonstrated next observation",
+                "demonstrated action",
+                "demonstrated reward",
+            ],
+        )?;
         self.demonstrations.push(t);
         Ok(())
     }
 
+    /// Refuses a transition of the wrong widths or with a non-finite value, naming its
+    /// part by `names` (observation, next observation, action, reward).
+    fn check_transition(
+        &self,
+        t: &Transition<'_>,
+        names: [&'static str; 4],
+    ) -> Result<(), DdpgError> {
+        let (o, a) = (self.actor.obs_dim(), self.actor.act_dim());
+        check_input(names[0], t.obs, o)?;
+        check_input(names[1], t.next_obs, o)?;
+        check_input(names[2], t.action, a)?;
+        check_input(names[3], &[t.reward], 1)
+    }
+
     /// The updates of one environment step: `updates_per_step` DDPG updates (the
     /// thesis: one), returning the last one's losses, or `None` during warm-up (fewer
-    /// than `learning_starts` transitions, or fewer than a batch).
+    /// than `learning_starts` transitions stored, demonstrations included, or fewer than a
+    /// batch).
     ///
     /// A non-finite loss is reported as [`DdpgError::Diverged`] before it reaches the
     /// networks, and the step's remaining updates are not made;
@@ -279,6 +297,7 @@ impl<A: Actor> Ddpg<A> {
         if self.buffer.len() + self.demonstrations.len() < self.config.learning_starts.max(n) {
             return Ok(None);
         }
+        // The demonstrations first: a row's `source` is `DEMONSTRATED` when it is one.
         sample_union_into(
             &[&self.demonstrations, &self.buffer],
             n,
@@ -423,23 +442,27 @@ impl<A: Actor> Ddpg<A> {
     fn cloning_loss(&self, alpha: f32, obs: Tensor<2>, action: Tensor<2>) -> Option<Tensor<1>> {
         let b = &self.batch;
         let (n, ad) = (b.len, self.actor.act_dim());
-        let plain = self.device.clone().inner();
-        let shown = Tensor::<2>::from_data(TensorData::new(b.action.clone(), [n, ad]), &plain);
+        let shown =
+            Tensor::<2>::from_data(TensorData::new(b.action.clone(), [n, ad]), &self.device);
         let critic = self.critic.valid();
         let obs = obs.inner();
-        let q_shown = critic.forward(obs.clone(), shown.clone()).into_data();
+        let q_shown = critic
+            .forward(obs.clone(), shown.clone().inner())
+            .into_data();
         let q_own = critic.forward(obs, action.clone().inner()).into_data();
         let (q_shown, q_own) = (f32s(&q_shown), f32s(&q_own));
         let filter: Vec<f32> = (0..n)
-            .map(|i| f32::from(u8::from(b.source[i] == 0 && q_shown[i] > q_own[i])))
+            .map(|i| {
+                f32::from(u8::from(
+                    b.source[i] == DEMONSTRATED && q_shown[i] > q_own[i],
+                ))
+            })
             .collect();
         if filter.iter().all(|&f| f == 0.0) {
             return None;
         }
         let weight = q_own.iter().map(|q| q.abs()).sum::<f32>() / n as f32 / alpha;
         let filter = Tensor::<2>::from_data(TensorData::new(filter, [n, 1]), &self.device);
-        let shown =
-            Tensor::<2>::from_data(TensorData::new(b.action.clone(), [n, ad]), &self.device);
         let squared = (action - shown).square().sum_dim(1);
         Some((squared * filter).sum().mul_scalar(weight / n as f32))
     }
