@@ -138,15 +138,6 @@ pub fn train_actor<A: Actor>(
     let schedule = Checkpoints::of(exp);
     let repeat = exp.experiment.env.action_repeat;
     let mut progress = resume(dir, &mut agent, after, &schedule, repeat)?;
-    // A saved agent holds no demonstrations: they are driven again on every (re)start.
-    agent.set_demonstration_cloning(exp.experiment.demonstration_cloning);
-    if exp.experiment.demonstrations > 0 && agent.demonstrations().is_empty() {
-        let shown = demonstrate(&exp.experiment, &mut agent)?;
-        eprintln!(
-            "ddpg: learning beside {} transitions of the bot's {} demonstration episodes",
-            shown.transitions, shown.episodes
-        );
-    }
     let done = progress.episodes_done;
     let rows = check_episodes(dir, after.episodes + done, STAGE.progress, true)?;
     let stage_rows = &rows[after.episodes as usize..];
@@ -180,6 +171,17 @@ pub fn train_actor<A: Actor>(
     let task = exp.experiment.task;
     let reward_scale = task.reward_scale();
     let budget = exp.experiment.ddpg_step_budget();
+    // A saved agent holds no demonstrations: they are driven again on every (re)start
+    // that has episodes left to train.
+    agent.set_demonstration_cloning(exp.experiment.demonstration_cloning);
+    let left = done < exp.experiment.episodes && budget.is_none_or(|b| progress.steps_done < b);
+    if left && exp.experiment.demonstrations > 0 && agent.demonstrations().is_empty() {
+        let shown = demonstrate(&exp.experiment, &mut agent)?;
+        eprintln!(
+            "ddpg: learning beside {} transitions of the bot's {} demonstration episodes",
+            shown.transitions, shown.episodes
+        );
+    }
     let mut window: Vec<f64> = Vec::new();
     let mut since_checkpoint = 0_u64;
     let mut env = exp.experiment.make_env()?;
